@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.16)
+project(signature_slam VERSION 0.1.0 LANGUAGES C CXX)
+
+# Two ways to build this package:
+#  - as a catkin package (the default; scripts/setup does it): core library, ROS glue, nodes,
+#    tools, GoogleTest suites and rostest integration tests;
+#  - SIGNATURE_SLAM_CORE_ONLY=ON: plain CMake, no ROS at all: the core library and its unit tests
+#    (.ci/run uses it for the sanitizer build).
+option(SIGNATURE_SLAM_CORE_ONLY "Build only the ROS-free core library and its unit tests" OFF)
+option(SIGNATURE_SLAM_BENCHMARKS "Build the Google Benchmark binaries" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(SignatureSlamTargets)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io search kdtree filters features
+                                           sample_consensus segmentation)
+find_package(SQLite3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+set(SIGNATURE_SLAM_ROS_DEPS roscpp rosbag tf2_ros tf2_eigen sensor_msgs geometry_msgs nav_msgs
+                            visualization_msgs std_srvs)
+if(NOT SIGNATURE_SLAM_CORE_ONLY)
+  find_package(catkin REQUIRED COMPONENTS ${SIGNATURE_SLAM_ROS_DEPS})
+  # The core library is exported twice from one config file: catkin's variables
+  # (signature_slam_LIBRARIES, ..._INCLUDE_DIRS) and, from the extras file, the imported target
+  # signature_slam::core for find_package(signature_slam CONFIG).
+  catkin_package(
+    INCLUDE_DIRS include
+    LIBRARIES signature_slam_core signature_slam_ros
+    CATKIN_DEPENDS ${SIGNATURE_SLAM_ROS_DEPS}
+    CFG_EXTRAS signature_slam-extras.cmake)
+endif()
+
+include(SignatureSlamCore)
+if(NOT SIGNATURE_SLAM_CORE_ONLY)
+  include(SignatureSlamRos)
+endif()
+
+if(SIGNATURE_SLAM_CORE_ONLY)
+  enable_testing()
+  include(SignatureSlamTests)
+elseif(CATKIN_ENABLE_TESTING)
+  include(SignatureSlamTests)
+endif()
