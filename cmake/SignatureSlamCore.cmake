@@ -12,8 +12,12 @@ target_link_libraries(signature_slam_core
   PUBLIC Eigen3::Eigen
   PRIVATE ${PCL_LIBRARIES} SQLite::SQLite3 yaml-cpp OpenMP::OpenMP_CXX)
 if(NOT SIGNATURE_SLAM_CORE_ONLY)
-  set_target_properties(signature_slam_core PROPERTIES
-    LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_LIB_DESTINATION})
   install(TARGETS signature_slam_core LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
   install(DIRECTORY include/signature_slam/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 endif()
+
+# Offline tools (nodes/tools/*.cpp) need only the core library, so they build in both modes.
+file(GLOB _tools CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/nodes/tools/*.cpp")
+foreach(source ${_tools})
+  signature_slam_executable(${source} signature_slam_core)
+endforeach()

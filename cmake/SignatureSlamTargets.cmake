@@ -10,3 +10,15 @@ endfunction()
 get_filename_component(_signature_slam_real_root "${PROJECT_SOURCE_DIR}" REALPATH)
 get_filename_component(SIGNATURE_SLAM_DEFAULT_DATA_DIR "${_signature_slam_real_root}/../shared/data"
                        ABSOLUTE)
+
+# One executable per source file, named after it (rosrun signature_slam <name>).
+function(signature_slam_executable source link)
+  get_filename_component(name "${source}" NAME_WE)
+  add_executable(${name} ${source})
+  signature_slam_strict(${name})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/nodes)
+  target_link_libraries(${name} ${link})
+  if(NOT SIGNATURE_SLAM_CORE_ONLY)
+    install(TARGETS ${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  endif()
+endfunction()
