@@ -25,6 +25,7 @@ struct RawCloud {
   std::uint32_t height = 0;           // rows (1 for an unorganised cloud)
   std::vector<float> xyz;             // m, sensor frame; 3 floats per point, row-major
   std::vector<std::uint8_t> rgb;      // 0-255; 3 bytes per point, or empty when there is no colour
+  std::vector<std::uint32_t> labels;  // ground-truth label per point (mOSD PCDs), or empty
   StampNs stamp_ns = 0;               // ns, acquisition time
   std::string frame_id;               // sensor frame name (informational)
 
@@ -40,12 +41,12 @@ using ColourCounts = Eigen::Matrix<std::int32_t, Eigen::Dynamic, Eigen::Dynamic,
 /// One frame's observations x_n = (s_n, c_n, a_n) (MODEL.md section 1), as a structure of arrays
 /// so that the sampler reads them without per-point copies.
 struct Observations {
-  Positions positions;                // m, map frame, N x 3 (s)
-  ColourCounts colour_counts;         // counts, N x V, each row sums to colour_k (c); 0 x 0 if none
-  Eigen::VectorXd angles;             // dimensionless, >= 0, N (a)
-  std::vector<std::int64_t> voxel;    // index of the voxel of the downsampled grid each point is
-  int colour_k = 0;                   // neighbours counted per colour signature (0 = no colour)
-  StampNs stamp_ns = 0;               // ns, acquisition time of the frame
+  Positions positions;              // m, map frame, N x 3 (s)
+  ColourCounts colour_counts;       // counts, N x V, each row sums to colour_k (c); 0 x 0 if none
+  Eigen::VectorXd angles;           // dimensionless, >= 0, N (a)
+  std::vector<std::int64_t> voxel;  // index of the voxel of the downsampled grid each point is
+  int colour_k = 0;                 // neighbours counted per colour signature (0 = no colour)
+  StampNs stamp_ns = 0;             // ns, acquisition time of the frame
 
   std::size_t size() const { return static_cast<std::size_t>(positions.rows()); }
   bool has_colour() const { return colour_counts.size() > 0; }
@@ -64,14 +65,14 @@ struct SufficientStats {
 
 /// A cluster of one frame as the sampler outputs it (thesis 4.3; MODEL.md section 4, "Output").
 struct ClusterSummary {
-  std::uint64_t id = 0;                               // stable while the cluster lives, never reused
-  std::size_t n_points = 0;                           // points of this frame in the cluster
-  Eigen::Vector3d mu = Eigen::Vector3d::Zero();       // m, E[mu] = mu_n (map frame)
+  std::uint64_t id = 0;                          // stable while the cluster lives, never reused
+  std::size_t n_points = 0;                      // points of this frame in the cluster
+  Eigen::Vector3d mu = Eigen::Vector3d::Zero();  // m, E[mu] = mu_n (map frame)
   Eigen::Matrix3d sigma = Eigen::Matrix3d::Identity();  // m^2, E[Sigma] = Psi_n / (nu_n - d - 1)
-  Eigen::VectorXd colour_probs;                       // E[delta] = q_n / sum q_n (V; empty if none)
-  double lambda = 1.0;                                // 1/angle unit, E[lambda] = a_n / b_n
-  SufficientStats stats;                              // this frame's points only
-  std::vector<std::uint32_t> point_indices;           // rows of Observations in the cluster
+  Eigen::VectorXd colour_probs;              // E[delta] = q_n / sum q_n (V; empty if none)
+  double lambda = 1.0;                       // 1/angle unit, E[lambda] = a_n / b_n
+  SufficientStats stats;                     // this frame's points only
+  std::vector<std::uint32_t> point_indices;  // rows of Observations in the cluster
 };
 
 }  // namespace signature_slam

@@ -10,11 +10,11 @@ namespace {
 
 struct ExampleConfig {
   static constexpr const char* kSection = "example";
-  double leaf = 0.03;                                  // m
-  int count = 10;                                      // points
-  bool enabled = true;                                 // switch
-  std::string mode = "fast";                           // name
-  Eigen::Vector3d offset = Eigen::Vector3d::Zero();    // m
+  double leaf = 0.03;                                // m
+  int count = 10;                                    // points
+  bool enabled = true;                               // switch
+  std::string mode = "fast";                         // name
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // m
 
   void validate() const { require(leaf > 0.0, "example/leaf", "must be > 0"); }
   template <class V>
@@ -47,10 +47,10 @@ TEST(Config, AbsentSectionKeepsDefaults) {
 
 TEST(Config, ReadsEveryType) {
   ExampleConfig cfg;
-  load_config(YamlParamSource::from_string(
-                  "example: {leaf: 0.05, count: 4, enabled: false, mode: slow, "
-                  "offset: [1, 2.5, -3]}"),
-              cfg);
+  load_config(
+      YamlParamSource::from_string("example: {leaf: 0.05, count: 4, enabled: false, mode: slow, "
+                                   "offset: [1, 2.5, -3]}"),
+      cfg);
   EXPECT_EQ(cfg.leaf, 0.05);
   EXPECT_EQ(cfg.count, 4);
   EXPECT_FALSE(cfg.enabled);
