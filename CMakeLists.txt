@@ -26,10 +26,12 @@ find_package(SQLite3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
-set(SIGNATURE_SLAM_ROS_DEPS roscpp rosbag tf2_ros tf2_eigen sensor_msgs geometry_msgs nav_msgs
+# What the ROS glue's headers need (exported to dependents), and what only our executables use.
+set(SIGNATURE_SLAM_ROS_DEPS roscpp tf2_ros tf2_eigen sensor_msgs geometry_msgs nav_msgs
                             visualization_msgs std_srvs)
+set(SIGNATURE_SLAM_ROS_PRIVATE_DEPS rosbag)
 if(NOT SIGNATURE_SLAM_CORE_ONLY)
-  find_package(catkin REQUIRED COMPONENTS ${SIGNATURE_SLAM_ROS_DEPS})
+  find_package(catkin REQUIRED COMPONENTS ${SIGNATURE_SLAM_ROS_DEPS} ${SIGNATURE_SLAM_ROS_PRIVATE_DEPS})
   # The core library is exported twice from one config file: catkin's variables
   # (signature_slam_LIBRARIES, ..._INCLUDE_DIRS) and, from the extras file, the imported target
   # signature_slam::core for find_package(signature_slam CONFIG).
