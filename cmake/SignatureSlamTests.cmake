@@ -41,6 +41,14 @@ if(SIGNATURE_SLAM_BENCHMARKS)
 endif()
 
 if(NOT SIGNATURE_SLAM_CORE_ONLY)
+  # Tests of the ROS glue (test/ros/test_*.cpp) link the ROS library.
+  file(GLOB _ros_tests CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/test/ros/test_*.cpp")
+  foreach(source ${_ros_tests})
+    signature_slam_unit_test(${source})
+    get_filename_component(name "${source}" NAME_WE)
+    target_link_libraries(${name} signature_slam_ros)
+  endforeach()
+
   # A separate CMake project that links the package as a user would, configured, built and run
   # by the test suite (test/consumer/run_consumer_test.sh).
   add_test(NAME consumer_project
