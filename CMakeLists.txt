@@ -25,6 +25,7 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common io search kdtree filters featur
 find_package(SQLite3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(PNG REQUIRED)
 
 # What the ROS glue's headers need (exported to dependents), and what only our executables use.
 set(SIGNATURE_SLAM_ROS_DEPS roscpp tf2_ros tf2_eigen sensor_msgs geometry_msgs nav_msgs
