@@ -7,7 +7,9 @@ function(signature_slam_strict target)
 endfunction()
 
 # Where the tests find the shared real data unless SIGNATURE_SLAM_DATA is set at run time.
-get_filename_component(_signature_slam_real_root "${PROJECT_SOURCE_DIR}" REALPATH)
+# (Resolved through CMakeLists.txt: in the catkin workspace the package folder holds links.)
+get_filename_component(_signature_slam_real_root "${PROJECT_SOURCE_DIR}/CMakeLists.txt" REALPATH)
+get_filename_component(_signature_slam_real_root "${_signature_slam_real_root}" DIRECTORY)
 get_filename_component(SIGNATURE_SLAM_DEFAULT_DATA_DIR "${_signature_slam_real_root}/../shared/data"
                        ABSOLUTE)
 
