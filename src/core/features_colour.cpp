@@ -1,0 +1,43 @@
+// Colour signatures c_n: the colour bins of the colour_k nearest points counted (thesis 4.1,
+// "the count of different color signatures between a point and its k nearest neighbors";
+// MODEL.md section 1, c).
+#include <algorithm>
+
+#include "signature_slam/feature_stages.hpp"
+#include "signature_slam/features.hpp"
+
+namespace signature_slam::features {
+
+ColourCounts colour_signatures(const PointGrid& grid, const Neighbourhoods& nb,
+                               const std::vector<std::uint8_t>& rgb,
+                               const std::vector<std::uint8_t>& usable, int k, int threads) {
+  const auto n = static_cast<std::ptrdiff_t>(usable.size());
+  std::vector<std::uint8_t> bins(usable.size());
+  for (std::size_t p = 0; p < usable.size(); ++p) {
+    bins[p] = static_cast<std::uint8_t>(colour_bin(rgb[3 * p], rgb[3 * p + 1], rgb[3 * p + 2]));
+  }
+  ColourCounts counts = ColourCounts::Zero(n, kColourBins);
+  const auto want = static_cast<std::size_t>(k);
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
+  for (std::ptrdiff_t p = 0; p < n; ++p) {
+    const auto u = static_cast<std::size_t>(p);
+    if (usable[u] == 0) continue;
+    // The radius neighbourhood holds the k nearest whenever it holds k usable points.
+    std::vector<std::pair<float, std::uint32_t>> near;
+    near.reserve(nb.size(u));
+    for (std::uint32_t i = nb.begin[u]; i < nb.end[u]; ++i) {
+      if (usable[nb.index[i]] != 0) near.emplace_back(nb.sq_dist[i], nb.index[i]);
+    }
+    if (near.size() >= want) {
+      std::nth_element(near.begin(), near.begin() + (k - 1), near.end());
+      for (std::size_t i = 0; i < want; ++i) ++counts(p, bins[near[i].second]);
+    } else {
+      for (const std::uint32_t q : grid.k_nearest(static_cast<std::uint32_t>(p), k, usable)) {
+        ++counts(p, bins[q]);
+      }
+    }
+  }
+  return counts;
+}
+
+}  // namespace signature_slam::features

@@ -1,0 +1,123 @@
+// Range crop, non-finite removal and the voxel grid (thesis 4.1, Figure 10 "Downsampling";
+// MODEL.md section 1), and the colour bins of the colour signature.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "features_sort.hpp"
+#include "signature_slam/feature_stages.hpp"
+#include "signature_slam/features.hpp"
+
+namespace signature_slam {
+
+int colour_bin(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+  const int hi = std::max({r, g, b});
+  const int lo = std::min({r, g, b});
+  if (hi < 51) return 0;                            // v = hi / 255 < 0.2: black
+  if (5 * (hi - lo) < hi) return hi < 192 ? 1 : 2;  // s < 0.2: grey below v = 0.75, else white
+  const double chroma = hi - lo;
+  double hue = 0.0;  // degrees
+  if (hi == r) {
+    hue = 60.0 * std::fmod((g - b) / chroma + 6.0, 6.0);
+  } else if (hi == g) {
+    hue = 60.0 * ((b - r) / chroma + 2.0);
+  } else {
+    hue = 60.0 * ((r - g) / chroma + 4.0);
+  }
+  const int sector = static_cast<int>(std::fmod(hue + 30.0, 360.0) / 60.0);
+  return 3 + std::min(sector, 5);
+}
+
+namespace features {
+
+std::vector<std::uint32_t> crop(const RawCloud& cloud, double min_depth, double max_depth,
+                                std::size_t& finite) {
+  std::vector<std::uint32_t> kept;
+  kept.reserve(cloud.size());
+  finite = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const float* p = &cloud.xyz[3 * i];
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) continue;
+    ++finite;
+    if (p[2] < min_depth || p[2] > max_depth) continue;
+    kept.push_back(static_cast<std::uint32_t>(i));
+  }
+  return kept;
+}
+
+namespace {
+
+// Integer voxel coordinates exactly as pcl::VoxelGrid computes them (float arithmetic).
+std::array<std::int64_t, 3> voxel_of(const float* p, float inv_leaf) {
+  return {static_cast<std::int64_t>(std::floor(p[0] * inv_leaf)),
+          static_cast<std::int64_t>(std::floor(p[1] * inv_leaf)),
+          static_cast<std::int64_t>(std::floor(p[2] * inv_leaf))};
+}
+
+}  // namespace
+
+VoxelGrid voxel_downsample(const RawCloud& cloud, const std::vector<std::uint32_t>& indices,
+                           double leaf) {
+  VoxelGrid grid;
+  grid.of_raw.assign(cloud.size(), -1);
+  if (indices.empty()) return grid;
+  const float inv_leaf = 1.0f / static_cast<float>(leaf);
+  std::array<std::int64_t, 3> lo = voxel_of(&cloud.xyz[3 * indices[0]], inv_leaf), hi = lo;
+  for (const std::uint32_t i : indices) {
+    const auto v = voxel_of(&cloud.xyz[3 * i], inv_leaf);
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], v[d]);
+      hi[d] = std::max(hi[d], v[d]);
+    }
+  }
+  const double cells = static_cast<double>(hi[0] - lo[0] + 1) *
+                       static_cast<double>(hi[1] - lo[1] + 1) *
+                       static_cast<double>(hi[2] - lo[2] + 1);
+  if (cells > 4.0e18) {
+    throw std::invalid_argument("features: leaf " + std::to_string(leaf) +
+                                " m is too small for the cloud's extent (voxel index overflow)");
+  }
+  const auto nx = static_cast<std::uint64_t>(hi[0] - lo[0] + 1);
+  const auto nxy = nx * static_cast<std::uint64_t>(hi[1] - lo[1] + 1);
+  std::vector<std::uint64_t> keys(indices.size());
+  for (std::size_t n = 0; n < indices.size(); ++n) {
+    const auto v = voxel_of(&cloud.xyz[3 * indices[n]], inv_leaf);
+    keys[n] = static_cast<std::uint64_t>(v[0] - lo[0]) +
+              nx * static_cast<std::uint64_t>(v[1] - lo[1]) +
+              nxy * static_cast<std::uint64_t>(v[2] - lo[2]);
+  }
+  const std::vector<std::uint32_t> order = detail::sort_by_key(keys);
+
+  const bool colour = cloud.has_colour();
+  std::vector<Eigen::Vector3d> sums;
+  std::vector<std::array<std::uint32_t, 4>> colour_sums;  // r, g, b, count
+  for (std::size_t s = 0; s < order.size(); ++s) {
+    const std::uint32_t raw = indices[order[s]];
+    if (s == 0 || keys[order[s]] != keys[order[s - 1]]) {
+      sums.emplace_back(Eigen::Vector3d::Zero());
+      colour_sums.push_back({0, 0, 0, 0});
+    }
+    const float* p = &cloud.xyz[3 * raw];
+    sums.back() += Eigen::Vector3d(p[0], p[1], p[2]);
+    auto& c = colour_sums.back();
+    if (colour) {
+      for (int d = 0; d < 3; ++d) c[d] += cloud.rgb[3 * raw + d];
+    }
+    ++c[3];
+    grid.of_raw[raw] = static_cast<std::int32_t>(sums.size() - 1);
+  }
+  grid.points.resize(static_cast<Eigen::Index>(sums.size()), 3);
+  if (colour) grid.rgb.resize(3 * sums.size());
+  for (std::size_t v = 0; v < sums.size(); ++v) {
+    const std::uint32_t count = colour_sums[v][3];
+    grid.points.row(static_cast<Eigen::Index>(v)) = (sums[v] / count).cast<float>().transpose();
+    for (int d = 0; colour && d < 3; ++d) {
+      grid.rgb[3 * v + d] = static_cast<std::uint8_t>((colour_sums[v][d] + count / 2) / count);
+    }
+  }
+  return grid;
+}
+
+}  // namespace features
+}  // namespace signature_slam
