@@ -1,0 +1,116 @@
+// The dependent Dirichlet-process mixture over frames and its Sequential Monte Carlo sampler
+// (MODEL.md sections 3-4; thesis section 4.3, Algorithm 3).
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "signature_slam/cluster_model.hpp"
+#include "signature_slam/config.hpp"
+#include "signature_slam/types.hpp"
+
+namespace signature_slam {
+
+/// Sampler parameters. The prior defaults are for Kinect clouds in metres at a 3 cm voxel:
+/// objects are about 5-30 cm across, scenes about 1-3 m deep, colour signatures of ~10 counts
+/// over ~10 bins, angle signatures about 0..2.
+struct SamplerConfig {
+  static constexpr const char* kSection = "sampler";
+
+  double alpha = 1.0;  // points, DP concentration: weight of a new cluster in the urn
+  double rho = 0.5;    // probability, each remembered point forgotten per frame (deletion)
+  int M = 20;          // points, auxiliary points per cluster in the transition (memory)
+  int L = 4;           // particles
+  int S = 3;           // sweeps per frame: the sequential pass plus S - 1 rejuvenation sweeps
+  // m, prior mean of cluster centres. Map-frame origin: with kappa0 tiny it only matters as the
+  // centre of the (very broad) new-cluster predictive.
+  Eigen::Vector3d mu0 = Eigen::Vector3d::Zero();
+  // points, strength of mu0: 0.002 makes the new-cluster position predictive about 1 m wide
+  // (std ~ sqrt(Psi0 / ((nu0 - 2) kappa0))), i.e. spread over the whole scene.
+  double kappa0 = 0.002;
+  double nu0 = 10.0;  // points, > d + 1; prior mean of Sigma = Psi0 / (nu0 - 4)
+  // m^2, NIW scale: Psi0 / (nu0 - 4) = (4 cm)^2 I, a small object part at a 3 cm voxel.
+  Eigen::Matrix3d Psi0 = Eigen::Matrix3d::Identity() * 0.0096;
+  double q0 = 0.5;  // counts, symmetric Dirichlet per colour bin (< 1: clusters of few colours)
+  double a0 = 2.0;  // shape of the Gamma prior of lambda
+  double b0 = 1.0;  // angle units, rate of that prior: prior mean lambda = 2 (mean angle 0.5)
+  double ess_fraction = 0.5;  // fraction of L, resample when ESS < ess_fraction * L
+  int threads = 2;  // threads over particles (1 = sequential); output does not depend on it
+
+  ClusterPrior prior() const { return ClusterPrior{mu0, kappa0, nu0, Psi0, q0, a0, b0}; }
+
+  void validate() const {
+    require(alpha > 0.0 && std::isfinite(alpha), "sampler/alpha", "must be > 0");
+    require(rho >= 0.0 && rho < 1.0, "sampler/rho", "must be in [0, 1)");
+    require(M >= 0, "sampler/M", "must be >= 0");
+    require(L >= 1, "sampler/L", "must be >= 1");
+    require(S >= 1, "sampler/S", "must be >= 1");
+    validate_prior(prior(), kSection);
+    require(ess_fraction >= 0.0 && ess_fraction <= 1.0, "sampler/ess_fraction",
+            "must be in [0, 1]");
+    require(threads >= 1, "sampler/threads", "must be >= 1");
+  }
+
+  template <class V>
+  void visit(V&& v) {
+    v("alpha", alpha);
+    v("rho", rho);
+    v("M", M);
+    v("L", L);
+    v("S", S);
+    v("mu0", mu0);
+    v("kappa0", kappa0);
+    v("nu0", nu0);
+    v("Psi0", Psi0);
+    v("q0", q0);
+    v("a0", a0);
+    v("b0", b0);
+    v("ess_fraction", ess_fraction);
+    v("threads", threads);
+  }
+};
+
+/// What happened in one frame.
+struct SamplerDiagnostics {
+  double ess = 0.0;                 // particles, effective sample size before resampling, [1, L]
+  bool resampled = false;           // whether the particles were resampled after this frame
+  std::size_t clusters_alive = 0;   // clusters of the best particle alive after the frame
+  std::size_t best_particle = 0;    // index of the particle whose clusters are output
+  std::vector<double> log_weights;  // normalised log weights before resampling (log-sum-exp = 0)
+  double log_evidence = 0.0;      // log of the weighted mean incremental weight, log p(x_t | past)
+  std::uint64_t evaluations = 0;  // point x cluster predictive evaluations, all particles, sweeps
+};
+
+struct FrameResult {
+  std::vector<ClusterSummary> clusters;  // best particle's clusters holding points of this frame
+  SamplerDiagnostics diag;
+};
+
+/// Keeps L particles between frames; `step` runs one frame (MODEL.md sections 3-4).
+/// Cluster ids: a cluster born in frame t (counting from 1, empty frames included) gets
+/// (t << 32) + the lowest index of its points in that frame. Ids are never reused by a later
+/// frame and coincide across particles that grouped an object alike.
+class SmcSampler {
+ public:
+  /// Validates `config` (ConfigError naming the field).
+  explicit SmcSampler(const SamplerConfig& config);
+  ~SmcSampler();
+  SmcSampler(SmcSampler&&) noexcept;
+  SmcSampler& operator=(SmcSampler&&) noexcept;
+
+  /// One frame. Throws std::invalid_argument naming the problem for malformed observations
+  /// (NaN or infinite values, negative angles or counts, inconsistent sizes, rows not summing to
+  /// colour_k). An empty frame only ages the clusters (deletion, transition) and returns none.
+  FrameResult step(const Observations& obs, Rng& rng);
+
+  const SamplerConfig& config() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace signature_slam

@@ -1,0 +1,386 @@
+// The SMC sampler (MODEL.md sections 3-4) on data drawn from the model itself: recovery of known
+// clusters, cluster death and id stability across frames, the incremental weight against its
+// closed form, determinism, weights and ESS, bad input.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <set>
+
+#include "signature_slam/clustering_metrics.hpp"
+#include "signature_slam/sampler.hpp"
+
+namespace signature_slam {
+namespace {
+
+struct TrueCluster {
+  Eigen::Vector3d mu;
+  double sd;                  // m, isotropic spread
+  std::vector<double> delta;  // colour probabilities over V bins
+  double lambda;              // angle rate
+};
+
+struct Scene {
+  Observations obs;
+  std::vector<std::int64_t> truth;
+};
+
+// Points drawn from F(. | theta_k) (MODEL.md section 2), in random order; colour_k = 10.
+Scene draw_scene(const std::vector<TrueCluster>& clusters, int per_cluster, Rng& rng,
+                 bool colour = true) {
+  const int v = static_cast<int>(clusters.front().delta.size());
+  const int n = per_cluster * static_cast<int>(clusters.size());
+  std::vector<int> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), rng);
+  Scene scene;
+  scene.obs.positions.resize(n, 3);
+  scene.obs.angles.resize(n);
+  if (colour) scene.obs.colour_counts = ColourCounts::Zero(n, v);
+  scene.obs.colour_k = colour ? 10 : 0;
+  scene.truth.resize(static_cast<std::size_t>(n));
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int i = 0; i < n; ++i) {
+    const int row = order[static_cast<std::size_t>(i)];
+    const auto k = static_cast<std::size_t>(i / per_cluster);
+    const TrueCluster& c = clusters[k];
+    scene.truth[static_cast<std::size_t>(row)] = static_cast<std::int64_t>(k);
+    for (int d = 0; d < 3; ++d) scene.obs.positions(row, d) = c.mu[d] + c.sd * normal(rng);
+    scene.obs.angles[row] = std::exponential_distribution<double>(c.lambda)(rng);
+    std::discrete_distribution<int> bin(c.delta.begin(), c.delta.end());
+    for (int j = 0; colour && j < 10; ++j) ++scene.obs.colour_counts(row, bin(rng));
+  }
+  return scene;
+}
+
+std::vector<double> peaked(int bin, int v = 8) {
+  std::vector<double> delta(static_cast<std::size_t>(v), 0.02);
+  delta[static_cast<std::size_t>(bin)] = 1.0 - 0.02 * (v - 1);
+  return delta;
+}
+
+std::vector<TrueCluster> separated() {
+  return {{{0.0, 0.0, 1.0}, 0.03, peaked(0), 4.0},
+          {{0.4, 0.0, 1.2}, 0.03, peaked(1), 1.0},
+          {{-0.4, 0.1, 1.1}, 0.04, peaked(2), 2.0},
+          {{0.0, 0.4, 1.5}, 0.03, peaked(3), 3.0},
+          {{0.3, -0.4, 0.9}, 0.02, peaked(4), 1.5}};
+}
+
+std::vector<std::int64_t> predicted_labels(const FrameResult& r, std::size_t n) {
+  std::vector<std::int64_t> out(n, -1);
+  for (const ClusterSummary& c : r.clusters)
+    for (std::uint32_t i : c.point_indices) out[i] = static_cast<std::int64_t>(c.id);
+  return out;
+}
+
+TEST(Sampler, RecoversWellSeparatedClusters) {
+  Rng data_rng(1);
+  const Scene scene = draw_scene(separated(), 200, data_rng);
+  SmcSampler sampler{SamplerConfig{}};
+  Rng rng(42);
+  const FrameResult r = sampler.step(scene.obs, rng);
+  const auto labels = predicted_labels(r, scene.obs.size());
+  EXPECT_EQ(std::count(labels.begin(), labels.end(), -1), 0);  // every point in one cluster
+  EXPECT_EQ(r.clusters.size(), 5u);
+  EXPECT_GE(clustering_scores(scene.truth, labels).ari, 0.95);
+  std::size_t total = 0;
+  for (const ClusterSummary& c : r.clusters) {
+    total += c.n_points;
+    EXPECT_EQ(c.stats.n, static_cast<double>(c.n_points));
+    EXPECT_NEAR(c.colour_probs.sum(), 1.0, 1e-12);
+    EXPECT_GT(c.lambda, 0.0);
+    EXPECT_TRUE(c.sigma.allFinite());
+  }
+  EXPECT_EQ(total, scene.obs.size());
+}
+
+TEST(Sampler, SeparatesClustersOverlappingInSpaceByColourAndAngle) {
+  // Two clusters at the same place with the same spread: only colour and angle tell them apart.
+  const std::vector<TrueCluster> truth = {{{0.0, 0.0, 1.0}, 0.05, peaked(0), 1.0},
+                                          {{0.0, 0.0, 1.0}, 0.05, peaked(5), 1.0}};
+  Rng data_rng(2);
+  const Scene scene = draw_scene(truth, 300, data_rng);
+  SmcSampler sampler{SamplerConfig{}};
+  Rng rng(4);
+  const FrameResult r = sampler.step(scene.obs, rng);
+  EXPECT_EQ(r.clusters.size(), 2u);
+  EXPECT_GE(clustering_scores(scene.truth, predicted_labels(r, scene.obs.size())).ari, 0.95);
+}
+
+TEST(Sampler, OverlappingClustersWithoutColourAreMergedNotSplitAtRandom) {
+  // Two overlapping Gaussians 1.5 sd apart, no colour, equal angles: the model cannot resolve
+  // each point, but every output cluster must be mostly one source (homogeneity >= 0.5) or the
+  // pair must be one cluster; no fragmentation into many small clusters.
+  const std::vector<TrueCluster> truth = {{{0.0, 0.0, 1.0}, 0.04, peaked(0), 2.0},
+                                          {{0.06, 0.0, 1.0}, 0.04, peaked(0), 2.0}};
+  Rng data_rng(3);
+  const Scene scene = draw_scene(truth, 300, data_rng, false);
+  SmcSampler sampler{SamplerConfig{}};
+  Rng rng(5);
+  const FrameResult r = sampler.step(scene.obs, rng);
+  EXPECT_LE(r.clusters.size(), 3u);
+  EXPECT_GE(r.clusters.size(), 1u);
+  for (const ClusterSummary& c : r.clusters) EXPECT_TRUE(c.colour_probs.size() == 0);
+}
+
+TEST(Sampler, ClusterThatStopsReceivingPointsDiesAndItsIdIsNotReused) {
+  const std::vector<TrueCluster> all = separated();
+  const std::vector<TrueCluster> first_two(all.begin(), all.begin() + 2);
+  const std::vector<TrueCluster> only_first(all.begin(), all.begin() + 1);
+  SamplerConfig cfg;
+  cfg.rho = 0.5;
+  SmcSampler sampler(cfg);
+  Rng rng(8);
+  Rng data_rng(9);
+  const Scene both = draw_scene(first_two, 150, data_rng);
+  const FrameResult r0 = sampler.step(both.obs, rng);
+  ASSERT_EQ(r0.clusters.size(), 2u);
+  std::set<std::uint64_t> seen;
+  for (const auto& c : r0.clusters) seen.insert(c.id);
+  // Which id holds the first cluster's points (truth label 0)?
+  const auto labels0 = predicted_labels(r0, both.obs.size());
+  const auto at = std::find(both.truth.begin(), both.truth.end(), 0) - both.truth.begin();
+  const std::uint64_t first_id = static_cast<std::uint64_t>(labels0[static_cast<std::size_t>(at)]);
+  // 150 remembered points halve every frame: after 12 frames E[m] = 150 / 4096 < 0.04, and the
+  // probability that any one of the 150 survives is 1 - (1 - 2^-12)^150 < 4 %; 25 frames make it
+  // < 1e-5.
+  std::size_t alive_before = 0;
+  for (int t = 0; t < 25; ++t) {
+    const Scene one = draw_scene(only_first, 150, data_rng);
+    const FrameResult r = sampler.step(one.obs, rng);
+    ASSERT_EQ(r.clusters.size(), 1u);
+    EXPECT_EQ(r.clusters.front().id, first_id) << "frame " << t;
+    if (t == 0) alive_before = r.diag.clusters_alive;
+    seen.insert(r.clusters.front().id);
+  }
+  EXPECT_EQ(alive_before, 2u);
+  // The second object comes back: a new cluster with a new id.
+  const FrameResult back = sampler.step(both.obs, rng);
+  ASSERT_EQ(back.clusters.size(), 2u);
+  for (const auto& c : back.clusters) {
+    if (c.id == first_id) continue;
+    EXPECT_EQ(seen.count(c.id), 0u) << "id " << c.id << " reused";
+  }
+}
+
+TEST(Sampler, EmptyFrameOnlyAgesClusters) {
+  SamplerConfig cfg;
+  cfg.rho = 0.5;
+  SmcSampler sampler(cfg);
+  Rng rng(10);
+  Rng data_rng(11);
+  const Scene scene = draw_scene(separated(), 100, data_rng);
+  sampler.step(scene.obs, rng);
+  Observations empty;
+  empty.angles.resize(0);
+  std::size_t alive = 5;
+  for (int t = 0; t < 30 && alive > 0; ++t) {
+    const FrameResult r = sampler.step(empty, rng);
+    EXPECT_TRUE(r.clusters.empty());
+    EXPECT_FALSE(r.diag.resampled);
+    EXPECT_LE(r.diag.clusters_alive, alive);
+    alive = r.diag.clusters_alive;
+  }
+  // 100 points halving per frame: all forgotten within 30 frames with probability > 1 - 1e-6.
+  EXPECT_EQ(alive, 0u);
+}
+
+TEST(Sampler, FrameWithoutColourAfterColourFrames) {
+  Rng data_rng(12);
+  const Scene with = draw_scene(separated(), 100, data_rng);
+  const Scene without = draw_scene(separated(), 100, data_rng, false);
+  SmcSampler sampler{SamplerConfig{}};
+  Rng rng(13);
+  sampler.step(with.obs, rng);
+  const FrameResult r = sampler.step(without.obs, rng);
+  EXPECT_GE(clustering_scores(without.truth, predicted_labels(r, without.obs.size())).ari, 0.95);
+  const FrameResult again = sampler.step(with.obs, rng);
+  EXPECT_GE(clustering_scores(with.truth, predicted_labels(again, with.obs.size())).ari, 0.95);
+}
+
+// First frame, two points, L = S = 1: the incremental weight is
+// log p(x1 | G0) + log[(1 p(x2 | x1) + alpha p(x2 | G0)) / (1 + alpha)] (MODEL.md section 4),
+// computed here with the reference predictives.
+TEST(Sampler, IncrementalWeightIsTheSequentialPredictive) {
+  SamplerConfig cfg;
+  cfg.L = 1;
+  cfg.S = 1;
+  cfg.alpha = 0.7;
+  Observations obs;
+  obs.positions.resize(2, 3);
+  obs.positions << 0.1, 0.0, 1.0, 0.13, 0.02, 1.01;
+  obs.angles = Eigen::Vector2d(0.3, 0.5);
+  obs.colour_counts.resize(2, 3);
+  obs.colour_counts << 2, 1, 0, 0, 3, 0;
+  obs.colour_k = 3;
+  const ClusterPrior prior = cfg.prior();
+  const Eigen::VectorXi c1 = Eigen::Vector3i(2, 1, 0);
+  const Eigen::VectorXi c2 = Eigen::Vector3i(0, 3, 0);
+  ClusterStats empty(3);
+  ClusterStats one(3);
+  const std::int32_t bins[2] = {0, 1};
+  const std::int32_t counts[2] = {2, 1};
+  one.add(obs.positions.row(0).transpose(), SparseColour{bins, counts, 2}, 0.3);
+  const Eigen::Vector3d s1 = obs.positions.row(0).transpose();
+  const Eigen::Vector3d s2 = obs.positions.row(1).transpose();
+  const double p1 = log_predictive(posterior(prior, empty), s1, c1, 0.3);
+  const double p2_join = log_predictive(posterior(prior, one), s2, c2, 0.5);
+  const double p2_new = log_predictive(posterior(prior, empty), s2, c2, 0.5);
+  const double expected =
+      p1 + std::log((std::exp(p2_join) + cfg.alpha * std::exp(p2_new)) / (1.0 + cfg.alpha));
+  SmcSampler sampler(cfg);
+  Rng rng(1);
+  EXPECT_NEAR(sampler.step(obs, rng).diag.log_evidence, expected, 1e-9);
+}
+
+TEST(Sampler, SameSeedSameOutputWhateverTheThreads) {
+  Rng data_rng(14);
+  const Scene a = draw_scene(separated(), 80, data_rng);
+  const Scene b = draw_scene(separated(), 80, data_rng);
+  const auto run = [&](int threads) {
+    SamplerConfig cfg;
+    cfg.threads = threads;
+    SmcSampler sampler(cfg);
+    Rng rng(99);
+    std::vector<FrameResult> out;
+    for (const Scene* s : {&a, &b, &a}) out.push_back(sampler.step(s->obs, rng));
+    return out;
+  };
+  const auto one = run(1);
+  const auto two = run(2);
+  const auto again = run(2);
+  for (const auto* other : {&two, &again}) {
+    for (std::size_t t = 0; t < one.size(); ++t) {
+      const FrameResult& x = one[t];
+      const FrameResult& y = (*other)[t];
+      EXPECT_EQ(x.diag.log_weights, y.diag.log_weights);
+      ASSERT_EQ(x.clusters.size(), y.clusters.size());
+      for (std::size_t k = 0; k < x.clusters.size(); ++k) {
+        EXPECT_EQ(x.clusters[k].id, y.clusters[k].id);
+        EXPECT_EQ(x.clusters[k].point_indices, y.clusters[k].point_indices);
+        EXPECT_EQ(x.clusters[k].mu, y.clusters[k].mu);
+        EXPECT_EQ(x.clusters[k].sigma, y.clusters[k].sigma);
+      }
+    }
+  }
+}
+
+TEST(Sampler, WeightsNormalisedAndEssInRange) {
+  SamplerConfig cfg;
+  cfg.L = 6;
+  cfg.ess_fraction = 0.9;
+  SmcSampler sampler(cfg);
+  Rng rng(15);
+  Rng data_rng(16);
+  bool resampled = false;
+  for (int t = 0; t < 5; ++t) {
+    const Scene s = draw_scene(separated(), 60, data_rng);
+    const FrameResult r = sampler.step(s.obs, rng);
+    ASSERT_EQ(r.diag.log_weights.size(), 6u);
+    double sum = 0.0;
+    double sum_sq = 0.0;
+    for (double lw : r.diag.log_weights) {
+      sum += std::exp(lw);
+      sum_sq += std::exp(2.0 * lw);
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-12);
+    EXPECT_NEAR(r.diag.ess, 1.0 / sum_sq, 1e-9);
+    EXPECT_GE(r.diag.ess, 1.0);
+    EXPECT_LE(r.diag.ess, 6.0);
+    EXPECT_EQ(r.diag.resampled, r.diag.ess < 0.9 * 6);
+    EXPECT_EQ(r.diag.log_weights[r.diag.best_particle],
+              *std::max_element(r.diag.log_weights.begin(), r.diag.log_weights.end()));
+    EXPECT_GT(r.diag.evaluations, 0u);
+    resampled = resampled || r.diag.resampled;
+  }
+  EXPECT_TRUE(resampled);
+}
+
+std::string config_error(SamplerConfig cfg) {
+  try {
+    SmcSampler sampler(cfg);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Sampler, RefusesBadParameters) {
+  EXPECT_EQ(config_error(SamplerConfig{}), "");
+  SamplerConfig c;
+  c.alpha = 0.0;
+  EXPECT_NE(config_error(c).find("sampler/alpha"), std::string::npos);
+  c = SamplerConfig{};
+  c.rho = 1.0;
+  EXPECT_NE(config_error(c).find("sampler/rho"), std::string::npos);
+  c.rho = -0.1;
+  EXPECT_NE(config_error(c).find("sampler/rho"), std::string::npos);
+  c = SamplerConfig{};
+  c.L = 0;
+  EXPECT_NE(config_error(c).find("sampler/L"), std::string::npos);
+  c = SamplerConfig{};
+  c.S = 0;
+  EXPECT_NE(config_error(c).find("sampler/S"), std::string::npos);
+  c = SamplerConfig{};
+  c.M = -1;
+  EXPECT_NE(config_error(c).find("sampler/M"), std::string::npos);
+  c = SamplerConfig{};
+  c.nu0 = 4.0;
+  EXPECT_NE(config_error(c).find("sampler/nu0"), std::string::npos);
+  c = SamplerConfig{};
+  c.Psi0(1, 1) = 0.0;
+  EXPECT_NE(config_error(c).find("sampler/Psi0"), std::string::npos);
+  c = SamplerConfig{};
+  c.ess_fraction = 1.5;
+  EXPECT_NE(config_error(c).find("sampler/ess_fraction"), std::string::npos);
+  c = SamplerConfig{};
+  c.threads = 0;
+  EXPECT_NE(config_error(c).find("sampler/threads"), std::string::npos);
+}
+
+std::string step_error(const Observations& obs) {
+  SmcSampler sampler{SamplerConfig{}};
+  Rng rng(1);
+  try {
+    sampler.step(obs, rng);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Sampler, RefusesMalformedObservations) {
+  Rng data_rng(17);
+  const Scene good = draw_scene(separated(), 10, data_rng);
+  EXPECT_EQ(step_error(good.obs), "");
+  Observations o = good.obs;
+  o.positions(3, 1) = std::nan("");
+  EXPECT_NE(step_error(o).find("positions contain NaN"), std::string::npos);
+  o = good.obs;
+  o.angles[2] = std::numeric_limits<double>::infinity();
+  EXPECT_NE(step_error(o).find("angles contain NaN"), std::string::npos);
+  o = good.obs;
+  o.angles[2] = -0.1;
+  EXPECT_NE(step_error(o).find("angles must be >= 0"), std::string::npos);
+  o = good.obs;
+  o.angles.resize(4);
+  EXPECT_NE(step_error(o).find("angles has 4 entries"), std::string::npos);
+  o = good.obs;
+  o.colour_counts(0, 0) += 1;
+  EXPECT_NE(step_error(o).find("do not sum to colour_k"), std::string::npos);
+  o = good.obs;
+  o.colour_counts(0, 0) = -o.colour_counts(0, 0) - 1;
+  EXPECT_NE(step_error(o).find("negative colour count"), std::string::npos);
+  o = good.obs;
+  o.colour_k = 0;
+  EXPECT_NE(step_error(o).find("colour_k must be > 0"), std::string::npos);
+  o = good.obs;
+  o.colour_counts.conservativeResize(5, Eigen::NoChange);
+  EXPECT_NE(step_error(o).find("colour_counts has 5 rows"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace signature_slam
