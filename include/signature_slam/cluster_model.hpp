@@ -139,11 +139,18 @@ class LgammaTable {
   std::vector<double> values_;
 };
 
-/// The tables a frame's colour terms need: lgamma(q0 + m) and lgamma(V q0 + m).
-struct ColourTables {
+/// The lgamma terms of the predictives as look-ups: the Student-t normaliser per point count
+/// and, for a frame with colour, lgamma(q0 + m) and lgamma(V q0 + m).
+struct PredictiveTables {
   LgammaTable per_bin;
   LgammaTable total;
   int colour_k = 0;  // counts per signature in this frame (0 = no colour)
+  // lgamma((dof + d) / 2) - lgamma(dof / 2) - d/2 log(dof pi) for dof = nu0 - d + 1 + n,
+  // indexed by n; computed directly when n is past the table.
+  std::vector<double> t_norms;
+  double t_norm(std::size_t n, double dof) const;
+  /// Fills t_norms for n = 0 .. count - 1.
+  void reserve_t_norms(double nu0, std::size_t count);
 };
 
 /// Constants of one cluster's log predictive, recomputed only when its statistics change
@@ -151,16 +158,18 @@ struct ColourTables {
 /// Dirichlet-multinomial total term, the Lomax parameters.
 class PredictiveCache {
  public:
-  void update(const ClusterPrior& prior, const ClusterStats& stats, const ColourTables& tables);
+  void update(const ClusterPrior& prior, const ClusterStats& stats, const PredictiveTables& tables);
   /// log p(x | stats) without the multinomial coefficient (the same for every cluster).
   double log_predictive(const double* s, const SparseColour& c, double a,
-                        const std::vector<std::int32_t>& colour, const ColourTables& tables) const;
+                        const std::vector<std::int32_t>& colour,
+                        const PredictiveTables& tables) const;
 
  private:
   double loc_[3] = {0.0, 0.0, 0.0};
   double inv_chol_[6] = {1.0, 0.0, 1.0, 0.0, 0.0, 1.0};  // rows of L^-1, lower triangle
   double t_const_ = 0.0;
   double t_dof_ = 1.0;
+  double inv_dof_ = 1.0;
   double t_power_ = 1.0;  // (dof + d) / 2
   double colour_const_ = 0.0;
   double lomax_const_ = 0.0;

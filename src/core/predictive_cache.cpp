@@ -1,6 +1,5 @@
 // Cached constants of a cluster's log posterior predictive (MODEL.md section 2, "Cost"): the
 // per-point evaluation is a 3x3 triangular solve, two logarithms and table look-ups.
-#include <Eigen/Cholesky>
 #include <cmath>
 #include <stdexcept>
 
@@ -19,26 +18,58 @@ void LgammaTable::reserve(std::size_t size) {
     values_.push_back(std::lgamma(offset_ + static_cast<double>(m)));
 }
 
+namespace {
+double student_t_norm(double dof) {
+  return std::lgamma(0.5 * (dof + kDim)) - std::lgamma(0.5 * dof) -
+         0.5 * kDim * (std::log(dof) + kLogPi);
+}
+}  // namespace
+
+double PredictiveTables::t_norm(std::size_t n, double dof) const {
+  return n < t_norms.size() ? t_norms[n] : student_t_norm(dof);
+}
+
+void PredictiveTables::reserve_t_norms(double nu0, std::size_t count) {
+  for (std::size_t n = t_norms.size(); n < count; ++n)
+    t_norms.push_back(student_t_norm(nu0 - kDim + 1.0 + static_cast<double>(n)));
+}
+
 void PredictiveCache::update(const ClusterPrior& prior, const ClusterStats& stats,
-                             const ColourTables& tables) {
-  const ClusterPosterior post = posterior(prior, stats);
+                             const PredictiveTables& tables) {
+  // Position part of the posterior (MODEL.md section 2), without building ClusterPosterior.
+  const double n = stats.n();
+  const double kappa = prior.kappa0 + n;
+  const Eigen::Vector3d offset = stats.mean() - prior.mu0;
+  const Eigen::Vector3d mu = prior.mu0 + (n / kappa) * offset;
+  const Eigen::Matrix3d& sc = stats.scatter();
+  const double shrink = prior.kappa0 * n / kappa;
   // Student-t of MODEL.md section 2: dof nu_n - d + 1, scale Psi_n (kappa_n + 1) / (kappa_n dof).
-  t_dof_ = post.nu - kDim + 1.0;
+  t_dof_ = prior.nu0 + n - kDim + 1.0;
   t_power_ = 0.5 * (t_dof_ + kDim);
-  const double factor = (post.kappa + 1.0) / (post.kappa * t_dof_);
-  const Eigen::LLT<Eigen::Matrix3d> llt(post.psi * factor);
-  if (llt.info() != Eigen::Success) throw std::logic_error("PredictiveCache: scale not PD");
-  const Eigen::Matrix3d inv = llt.matrixL().solve(Eigen::Matrix3d::Identity());
-  inv_chol_[0] = inv(0, 0);
-  inv_chol_[1] = inv(1, 0);
-  inv_chol_[2] = inv(1, 1);
-  inv_chol_[3] = inv(2, 0);
-  inv_chol_[4] = inv(2, 1);
-  inv_chol_[5] = inv(2, 2);
-  const double half_log_det = -std::log(inv(0, 0) * inv(1, 1) * inv(2, 2));
-  t_const_ = std::lgamma(t_power_) - std::lgamma(0.5 * t_dof_) -
-             0.5 * kDim * (std::log(t_dof_) + kLogPi) - half_log_det;
-  for (int i = 0; i < 3; ++i) loc_[i] = post.mu[i];
+  inv_dof_ = 1.0 / t_dof_;
+  const double f = (kappa + 1.0) / (kappa * t_dof_);
+  const auto entry = [&](int r, int c) {
+    return f * (prior.psi0(r, c) + 0.5 * (sc(r, c) + sc(c, r)) + shrink * offset[r] * offset[c]);
+  };
+  // Closed-form 3x3 Cholesky L and its inverse (rows of L^-1, lower triangle).
+  const double l00 = std::sqrt(entry(0, 0));
+  const double l10 = entry(1, 0) / l00;
+  const double l20 = entry(2, 0) / l00;
+  const double l11 = std::sqrt(entry(1, 1) - l10 * l10);
+  const double l21 = (entry(2, 1) - l20 * l10) / l11;
+  const double l22 = std::sqrt(entry(2, 2) - l20 * l20 - l21 * l21);
+  if (!(l00 > 0.0 && l11 > 0.0 && l22 > 0.0)) {
+    throw std::logic_error("PredictiveCache: predictive scale not positive definite");
+  }
+  inv_chol_[0] = 1.0 / l00;
+  inv_chol_[2] = 1.0 / l11;
+  inv_chol_[5] = 1.0 / l22;
+  inv_chol_[1] = -l10 * inv_chol_[0] * inv_chol_[2];
+  inv_chol_[4] = -l21 * inv_chol_[2] * inv_chol_[5];
+  inv_chol_[3] = -(l20 * inv_chol_[0] + l21 * inv_chol_[1]) * inv_chol_[5];
+  const auto count = static_cast<std::size_t>(stats.n());
+  t_const_ = tables.t_norm(count, t_dof_) - std::log(l00 * l11 * l22);
+  for (int i = 0; i < 3; ++i) loc_[i] = mu[i];
   // Dirichlet-multinomial: Gamma(sum q) / Gamma(sum q + k_c), sum q = V q0 + total count.
   colour_const_ = 0.0;
   if (tables.colour_k > 0) {
@@ -47,14 +78,15 @@ void PredictiveCache::update(const ClusterPrior& prior, const ClusterStats& stat
         tables.total[total] - tables.total[total + static_cast<std::size_t>(tables.colour_k)];
   }
   // Lomax(a_n, b_n): log a_n + a_n log b_n - (a_n + 1) log(b_n + a).
-  lomax_rate_ = post.b;
-  lomax_power_ = post.a + 1.0;
-  lomax_const_ = std::log(post.a) + post.a * std::log(post.b);
+  const double a_n = prior.a0 + n;
+  lomax_rate_ = prior.b0 + stats.angle_sum();
+  lomax_power_ = a_n + 1.0;
+  lomax_const_ = std::log(a_n) + a_n * std::log(lomax_rate_);
 }
 
 double PredictiveCache::log_predictive(const double* s, const SparseColour& c, double a,
                                        const std::vector<std::int32_t>& colour,
-                                       const ColourTables& tables) const {
+                                       const PredictiveTables& tables) const {
   const double d0 = s[0] - loc_[0];
   const double d1 = s[1] - loc_[1];
   const double d2 = s[2] - loc_[2];
@@ -62,7 +94,7 @@ double PredictiveCache::log_predictive(const double* s, const SparseColour& c, d
   const double y1 = inv_chol_[1] * d0 + inv_chol_[2] * d1;
   const double y2 = inv_chol_[3] * d0 + inv_chol_[4] * d1 + inv_chol_[5] * d2;
   const double maha = y0 * y0 + y1 * y1 + y2 * y2;
-  double out = t_const_ - t_power_ * std::log1p(maha / t_dof_) + lomax_const_ -
+  double out = t_const_ - t_power_ * std::log(1.0 + maha * inv_dof_) + lomax_const_ -
                lomax_power_ * std::log(lomax_rate_ + a) + colour_const_;
   for (int i = 0; i < c.nonzero; ++i) {
     const auto have = static_cast<std::size_t>(colour[static_cast<std::size_t>(c.bins[i])]);

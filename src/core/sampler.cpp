@@ -50,7 +50,7 @@ struct SmcSampler::Impl {
   SamplerConfig config;
   ClusterPrior prior;
   std::vector<Particle> particles;
-  ColourTables tables;
+  PredictiveTables tables;
   detail::Frame frame;
   std::uint64_t frame_number = 0;  // frames seen, this one included
 

@@ -40,7 +40,7 @@ void check_observations(const Observations& obs) {
   if (obs.has_colour()) check_colour(obs);
 }
 
-void prepare_frame(const Observations& obs, const SamplerConfig& config, ColourTables& tables,
+void prepare_frame(const Observations& obs, const SamplerConfig& config, PredictiveTables& tables,
                    Frame& frame) {
   frame.n_points = obs.size();
   frame.positions = obs.positions.data();
@@ -48,6 +48,7 @@ void prepare_frame(const Observations& obs, const SamplerConfig& config, ColourT
   frame.colour_bins = obs.has_colour() ? obs.colour_bins() : 0;
   frame.tables = &tables;
   tables.colour_k = frame.colour_bins > 0 ? obs.colour_k : 0;
+  tables.reserve_t_norms(config.nu0, static_cast<std::size_t>(config.M) + frame.n_points + 1);
   frame.offsets.assign(frame.n_points + 1, 0);
   frame.bins.clear();
   frame.counts.clear();

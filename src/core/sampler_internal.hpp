@@ -20,7 +20,7 @@ struct Frame {
   std::vector<std::size_t> offsets;  // N + 1
   std::vector<double> log_new;       // log alpha + log p(x_n | G0), without the coefficient
   std::vector<double> log_coef;      // log k_c! / prod c_j! per point (0 without colour)
-  const ColourTables* tables = nullptr;
+  const PredictiveTables* tables = nullptr;
 
   SparseColour colour(std::size_t n) const {
     if (colour_bins == 0) return SparseColour{};
@@ -33,7 +33,7 @@ struct Frame {
 /// Throws std::invalid_argument naming the problem when `obs` is malformed.
 void check_observations(const Observations& obs);
 /// Fills `frame` from `obs` (already checked); grows the colour tables as needed.
-void prepare_frame(const Observations& obs, const SamplerConfig& config, ColourTables& tables,
+void prepare_frame(const Observations& obs, const SamplerConfig& config, PredictiveTables& tables,
                    Frame& frame);
 
 struct Cluster {

@@ -254,9 +254,13 @@ TEST(ClusterModel, CachedPredictiveEqualsReference) {
   std::vector<Point> points;
   for (int i = 0; i < 12; ++i) points.push_back(random_point(rng));
   const ClusterPrior prior = test_prior();
-  ColourTables tables{LgammaTable(prior.q0), LgammaTable(3 * prior.q0), 4};
+  PredictiveTables tables;
+  tables.per_bin = LgammaTable(prior.q0);
+  tables.total = LgammaTable(3 * prior.q0);
+  tables.colour_k = 4;
   tables.per_bin.reserve(200);
   tables.total.reserve(200);
+  tables.reserve_t_norms(prior.nu0, 5);  // n = 0, 1 from the table, n = 12 computed directly
   for (std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{12}}) {
     const ClusterStats stats =
         stats_of(std::vector<Point>(points.begin(), points.begin() + static_cast<long>(n)));
@@ -275,7 +279,7 @@ TEST(ClusterModel, CachedPredictiveEqualsReference) {
 
 TEST(ClusterModel, CachedPredictiveWithoutColourDropsTheColourTerm) {
   const ClusterPrior prior = test_prior();
-  const ColourTables tables{LgammaTable(prior.q0), LgammaTable(prior.q0), 0};
+  const PredictiveTables tables;  // colour_k = 0: no colour term
   Rng rng(9);
   const Point x = random_point(rng);
   ClusterStats stats(0);
