@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -159,10 +160,14 @@ struct PredictiveTables {
 class PredictiveCache {
  public:
   void update(const ClusterPrior& prior, const ClusterStats& stats, const PredictiveTables& tables);
-  /// log p(x | stats) without the multinomial coefficient (the same for every cluster).
+  /// log p(x | stats) without the multinomial coefficient (the same for every cluster). Returns
+  /// -infinity instead when a bound proves the value below `floor`, given that the colour term
+  /// is at most `colour_max` (minus the point's log multinomial coefficient, since the
+  /// Dirichlet-multinomial is a probability).
   double log_predictive(const double* s, const SparseColour& c, double a,
-                        const std::vector<std::int32_t>& colour,
-                        const PredictiveTables& tables) const;
+                        const std::vector<std::int32_t>& colour, const PredictiveTables& tables,
+                        double floor = -std::numeric_limits<double>::infinity(),
+                        double colour_max = 0.0) const;
 
  private:
   double loc_[3] = {0.0, 0.0, 0.0};
@@ -175,6 +180,7 @@ class PredictiveCache {
   double lomax_const_ = 0.0;
   double lomax_rate_ = 1.0;
   double lomax_power_ = 1.0;  // a_n + 1
+  double bound_const_ = 0.0;  // t_const + Lomax at a = 0: the value's bound without the t decay
 };
 
 }  // namespace signature_slam

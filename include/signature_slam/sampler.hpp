@@ -23,8 +23,10 @@ struct SamplerConfig {
   double alpha = 1.0;  // points, DP concentration: weight of a new cluster in the urn
   double rho = 0.5;    // probability, each remembered point forgotten per frame (deletion)
   int M = 20;          // points, auxiliary points per cluster in the transition (memory)
-  int L = 4;           // particles
-  int S = 3;           // sweeps per frame: the sequential pass plus S - 1 rejuvenation sweeps
+  // particles. L = 4 and S = 2 (with 2 threads) keep a 2,400-point frame under 15 ms; on data
+  // drawn from the model more particles or sweeps did not raise the ARI (BENCHMARKS.md).
+  int L = 4;
+  int S = 2;  // sweeps per frame: the sequential pass plus S - 1 rejuvenation sweeps
   // m, prior mean of cluster centres. Map-frame origin: with kappa0 tiny it only matters as the
   // centre of the (very broad) new-cluster predictive.
   Eigen::Vector3d mu0 = Eigen::Vector3d::Zero();

@@ -11,6 +11,8 @@ namespace signature_slam::detail {
 
 namespace {
 
+constexpr double kNegligible = 40.0;  // log of the weight ratio below which a term is dropped
+
 // The next state of one cluster's statistics: z_1..M ~ F(. | theta), theta ~ posterior (T2 o T1).
 // Colour transitions only in a frame with colour; otherwise its counts are carried over.
 ClusterStats transition(const ClusterStats& stats, const ClusterPrior& prior, int m,
@@ -37,32 +39,38 @@ struct Sweeper {
   std::vector<int> free_slots;
   long long mass = 0;  // sum over clusters of m + n_frame
 
-  // log of the urn x predictive terms of point i into log_prob; returns their maximum.
-  double score(std::size_t i) {
+  // log of the urn x predictive terms of point i into log_prob; returns their maximum. Terms
+  // below max - kNegligible are -infinity (relative weight < e^-40 = 4e-18). The cluster `hint`
+  // (the point's previous one) is scored first so that the bound prunes early.
+  double score(std::size_t i, int hint) {
     const std::size_t k_count = p.clusters.size();
     log_prob.resize(k_count + 1);
+    log_prob[k_count] = frame.log_new[i];
     double top = frame.log_new[i];
     const SparseColour c = frame.colour(i);
     const double* s = frame.position(i);
-    for (std::size_t k = 0; k < k_count; ++k) {
+    const double colour_max = -frame.log_coef[i];
+    const auto eval = [&](std::size_t k) {
       const Cluster& cl = p.clusters[k];
-      if (!cl.alive) {
-        log_prob[k] = -std::numeric_limits<double>::infinity();
-        continue;
-      }
+      if (!cl.alive) return -std::numeric_limits<double>::infinity();
       ++p.evaluations;
-      log_prob[k] = cl.log_urn + cl.cache.log_predictive(s, c, frame.angles[i], cl.stats.colour(),
-                                                         *frame.tables);
-      top = std::max(top, log_prob[k]);
+      return cl.log_urn + cl.cache.log_predictive(s, c, frame.angles[i], cl.stats.colour(),
+                                                  *frame.tables, top - kNegligible - cl.log_urn,
+                                                  colour_max);
+    };
+    const auto first = static_cast<std::size_t>(hint);
+    if (hint >= 0 && first < k_count) top = std::max(top, log_prob[first] = eval(first));
+    for (std::size_t k = 0; k < k_count; ++k) {
+      if (hint >= 0 && k == first) continue;
+      top = std::max(top, log_prob[k] = eval(k));
     }
-    log_prob[k_count] = frame.log_new[i];
     return top;
   }
 
   // Draws a slot from exp(log_prob); k_count = new cluster. Returns it and log sum exp.
   std::pair<std::size_t, double> choose(double top, Rng& rng) {
     double total = 0.0;
-    for (double& v : log_prob) total += (v = std::exp(v - top));
+    for (double& v : log_prob) total += (v = v < top - kNegligible ? 0.0 : std::exp(v - top));
     double u = std::uniform_real_distribution<double>(0.0, total)(rng);
     std::size_t k = 0;
     while (k + 1 < log_prob.size() && (u -= log_prob[k]) >= 0.0) ++k;
@@ -111,7 +119,7 @@ struct Sweeper {
       cl.log_urn = std::log(static_cast<double>(cl.m + cl.n_frame));
       cl.cache.update(prior, cl.stats, *frame.tables);
     }
-    const std::size_t k_new = choose(score(i), rng).first;
+    const std::size_t k_new = choose(score(i, static_cast<int>(k_old)), rng).first;
     if (k_new == k_old) {
       cl.stats.restore(saved, frame.colour(i));
       cl.cache = saved_cache;
@@ -167,7 +175,7 @@ void sample_frame(Particle& p, const Frame& frame, const SamplerConfig& config,
   p.evaluations = 0;
   // Sequential pass: log w_t = sum_n log sum_k P(c_n = k) p(x_n | ...) (MODEL.md section 4).
   for (std::size_t i = 0; i < frame.n_points; ++i) {
-    const double top = sw.score(i);
+    const double top = sw.score(i, i > 0 ? p.assignment[i - 1] : -1);
     const auto [k, log_sum] = sw.choose(top, rng);
     p.increment +=
         log_sum - std::log(config.alpha + static_cast<double>(sw.mass)) + frame.log_coef[i];
