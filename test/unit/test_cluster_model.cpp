@@ -291,6 +291,44 @@ TEST(ClusterModel, CachedPredictiveWithoutColourDropsTheColourTerm) {
               reference, 1e-10);
 }
 
+// The pruning bound never drops a term above the floor: with a floor, the cached predictive is
+// either the exact value or -infinity, and -infinity only when the exact value is below the floor.
+TEST(ClusterModel, BoundedPredictiveIsExactOrProvablyBelowFloor) {
+  Rng rng(19);
+  std::vector<Point> points;
+  for (int i = 0; i < 30; ++i) points.push_back(random_point(rng));
+  const ClusterPrior prior = test_prior();
+  PredictiveTables tables;
+  tables.per_bin = LgammaTable(prior.q0);
+  tables.total = LgammaTable(3 * prior.q0);
+  tables.colour_k = 4;
+  tables.per_bin.reserve(200);
+  tables.total.reserve(200);
+  const ClusterStats stats = stats_of(points);
+  PredictiveCache cache;
+  cache.update(prior, stats, tables);
+  std::normal_distribution<double> far(0.0, 0.6);
+  int pruned = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    Point x = random_point(rng);
+    x.s += Eigen::Vector3d(far(rng), far(rng), far(rng));
+    const Eigen::VectorXi c = dense(x);
+    double coef = std::lgamma(5.0);
+    for (int j = 0; j < 3; ++j) coef -= std::lgamma(c[j] + 1.0);
+    const double exact = cache.log_predictive(x.s.data(), x.colour(), x.a, stats.colour(), tables);
+    const double floor = exact + (trial % 2 == 0 ? -1.0 : 1.0) * 0.5 * (trial % 7);
+    const double bounded =
+        cache.log_predictive(x.s.data(), x.colour(), x.a, stats.colour(), tables, floor, -coef);
+    if (std::isinf(bounded)) {
+      EXPECT_LT(exact, floor);
+      ++pruned;
+    } else {
+      EXPECT_EQ(bounded, exact);
+    }
+  }
+  EXPECT_GT(pruned, 0);
+}
+
 TEST(ClusterModel, PosteriorDrawsMatchAnalyticMoments) {
   ClusterPosterior post;
   post.kappa = 5.0;
