@@ -1,0 +1,96 @@
+// The landmark map: an SQLite database with an R*Tree index on the landmark extents.
+//
+// Choice (issue #5): the live map *is* an SQLite database, held in memory. The spatial query of
+// the decision layer is an R*Tree query on it, so the index that serves the query is the one in
+// the file; there is no second structure to keep consistent. `save` copies the in-memory
+// database page by page (SQLite backup API) into a temporary file in the target's directory,
+// fsyncs it, renames it over the target and fsyncs the directory: a crash or an exception at any
+// point leaves the previous file intact. `load` reads the file read-only, checks it (SQLite
+// header and size, integrity, application id, schema version, every row) and only then returns
+// a map; nothing is written to the file.
+//
+// File layout (schema version 1):
+//   landmark(id INTEGER PRIMARY KEY, first_seen INT, last_seen INT, observations INT, sig BLOB)
+//     sig = little-endian float32 mean[3], covariance upper triangle [xx xy xz yy yz zz], lambda,
+//           weight, colour_probs[V]  (4 (11 + V) bytes)
+//   landmark_box  R*Tree(id, min_x, max_x, min_y, max_y, min_z, max_z): the extent
+//     mean +- kExtentSigmas marginal standard deviations
+//   meta(key TEXT PRIMARY KEY, value INT): next_id, colour_bins
+//   PRAGMA application_id = kApplicationId, PRAGMA user_version = kSchemaVersion
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "signature_slam/landmark.hpp"
+
+namespace signature_slam {
+
+/// A map file cannot be read: its message names the file and the problem.
+class MapFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// An axis-aligned box, m.
+struct Box3 {
+  Eigen::Vector3d min = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max = Eigen::Vector3d::Zero();
+};
+
+class MapStore {
+ public:
+  static constexpr int kSchemaVersion = 1;
+  static constexpr std::int32_t kApplicationId = 0x53536C6D;  // "SSlm"
+  static constexpr double kExtentSigmas = 2.0;  // marginal std devs, half-size of an extent box
+
+  /// Called during `save` with the fraction copied so far (0..1]; an exception thrown from it
+  /// aborts the save (the target file is left as it was) and propagates.
+  using SaveProgress = std::function<void(double)>;
+
+  /// An empty map.
+  MapStore();
+  MapStore(MapStore&&) noexcept;
+  MapStore& operator=(MapStore&&) noexcept;
+  ~MapStore();
+
+  /// Reads and checks a map file; throws MapFileError naming the file and the problem.
+  static MapStore load(const std::string& path);
+  /// Writes the map to `path` atomically (see above); throws MapFileError on failure.
+  void save(const std::string& path, const SaveProgress& progress = {}) const;
+
+  /// Adds a landmark under the next id (its `id` field is ignored) and returns the id. Throws
+  /// std::invalid_argument for a signature that is not valid (non-finite, covariance not PSD,
+  /// probabilities not summing to 1, lambda or weight <= 0, last_seen < first_seen) or whose
+  /// number of colour bins differs from the map's.
+  std::uint64_t add(const Landmark& landmark);
+  /// Replaces the landmark with `landmark.id`; same checks, and the id must exist.
+  void update(const Landmark& landmark);
+
+  /// The landmark with `id`; throws std::out_of_range if there is none.
+  Landmark get(std::uint64_t id) const;
+  /// Landmarks whose extent box meets the cube `centre` +- `radius` (R*Tree query), by id.
+  std::vector<Landmark> query_box(const Eigen::Vector3d& centre, double radius) const;
+  /// Every landmark, by id.
+  std::vector<Landmark> all() const;
+
+  std::size_t size() const;
+  /// The id the next `add` will return (ids continue after a save and load).
+  std::uint64_t next_id() const;
+  /// Colour bins V of the map's landmarks; -1 while the map is empty and has never held one.
+  int colour_bins() const;
+  /// The union of all extent boxes; all zero for an empty map.
+  Box3 bounds() const;
+
+ private:
+  struct Impl;
+  explicit MapStore(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace signature_slam
