@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 
 #include "signature_slam/divergence.hpp"
 #include "signature_slam/types.hpp"
@@ -28,5 +29,11 @@ struct Landmark {
             static_cast<double>(lambda)};
   }
 };
+
+/// Why `lm` is not a valid landmark, or "" when it is: finite mean; covariance finite, symmetric
+/// and positive semi-definite (to 1e-6 relative, float rounding); colour probabilities finite,
+/// >= 0 and summing to 1 (to 1e-4); lambda and weight finite and > 0; last_seen >= first_seen;
+/// observations >= 1.
+std::string landmark_problem(const Landmark& lm);
 
 }  // namespace signature_slam

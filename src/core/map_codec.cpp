@@ -31,22 +31,6 @@ std::string covariance_problem(const Eigen::Matrix3f& c) {
 
 }  // namespace
 
-std::string landmark_problem(const Landmark& lm) {
-  if (!lm.mean.allFinite()) return "mean is not finite";
-  const std::string cov = covariance_problem(lm.covariance);
-  if (!cov.empty()) return cov;
-  if (lm.colour_probs.size() > 0) {
-    const Eigen::VectorXd p = lm.colour_probs.cast<double>();
-    if (!p.allFinite() || p.minCoeff() < 0.0) return "colour probabilities not finite and >= 0";
-    if (std::abs(p.sum() - 1.0) > 1e-4) return "colour probabilities do not sum to 1";
-  }
-  if (!std::isfinite(lm.lambda) || !(lm.lambda > 0.0f)) return "lambda is not finite and > 0";
-  if (!std::isfinite(lm.weight) || !(lm.weight > 0.0f)) return "weight is not finite and > 0";
-  if (lm.last_seen < lm.first_seen) return "last_seen is before first_seen";
-  if (lm.observations == 0) return "observations is 0";
-  return "";
-}
-
 std::vector<unsigned char> encode_signature(const Landmark& lm) {
   std::vector<float> f(static_cast<std::size_t>(kHeaderFloats + lm.colour_probs.size()));
   for (int i = 0; i < 3; ++i) f[i] = lm.mean[i];
@@ -105,3 +89,23 @@ Landmark read_landmark(sqlite3_stmt* stmt) {
 }
 
 }  // namespace signature_slam::map_detail
+
+namespace signature_slam {
+
+std::string landmark_problem(const Landmark& lm) {
+  if (!lm.mean.allFinite()) return "mean is not finite";
+  const std::string cov = map_detail::covariance_problem(lm.covariance);
+  if (!cov.empty()) return cov;
+  if (lm.colour_probs.size() > 0) {
+    const Eigen::VectorXd p = lm.colour_probs.cast<double>();
+    if (!p.allFinite() || p.minCoeff() < 0.0) return "colour probabilities not finite and >= 0";
+    if (std::abs(p.sum() - 1.0) > 1e-4) return "colour probabilities do not sum to 1";
+  }
+  if (!std::isfinite(lm.lambda) || !(lm.lambda > 0.0f)) return "lambda is not finite and > 0";
+  if (!std::isfinite(lm.weight) || !(lm.weight > 0.0f)) return "weight is not finite and > 0";
+  if (lm.last_seen < lm.first_seen) return "last_seen is before first_seen";
+  if (lm.observations == 0) return "observations is 0";
+  return "";
+}
+
+}  // namespace signature_slam

@@ -56,8 +56,6 @@ class StmtScope {
 /// The schema of a new, empty map (see map_store.hpp).
 void create_schema(sqlite3* db);
 
-/// Why `lm` is not a valid landmark, or "" when it is.
-std::string landmark_problem(const Landmark& lm);
 /// The blob `sig` of a landmark row.
 std::vector<unsigned char> encode_signature(const Landmark& lm);
 /// Fills the signature fields of `lm` from a blob; false when its size is not 4 (11 + V).
