@@ -1,0 +1,19 @@
+decision:
+  search_radius: 0.25          # m, gate: landmarks whose mean is farther from the cluster mean are never candidates
+  use_gaussian_kl: true        # switch, gate on KL(N_o || N_l)
+  max_gaussian_kl: 2.0         # nats, threshold on KL(N_o || N_l)
+  use_gaussian_w2: true        # switch, gate on the 2-Wasserstein distance
+  max_gaussian_w2: 0.1         # m, threshold on W2(N_o, N_l)
+  use_exponential_kl: true     # switch, gate on KL(Exp_o || Exp_l)
+  max_exponential_kl: 0.5      # nats, threshold on KL(Exp_o || Exp_l)
+  use_exponential_h2: true     # switch, gate on the squared Hellinger distance of the angles
+  max_exponential_h2: 0.15     # dimensionless in (0, 1], threshold on H^2(Exp_o, Exp_l)
+  use_categorical_kl: true     # switch, gate on KL(Cat_o || Cat_l) (ignored without colour)
+  max_categorical_kl: 0.5      # nats, threshold on KL(Cat_o || Cat_l)
+  weight_gaussian_kl: 1.0      # dimensionless >= 0, score weight of KL(N) / max_gaussian_kl
+  weight_gaussian_w2: 1.0      # dimensionless >= 0, score weight of W2 / max_gaussian_w2
+  weight_exponential_kl: 0.5   # dimensionless >= 0, score weight of KL(Exp) / max_exponential_kl
+  weight_exponential_h2: 0.5   # dimensionless >= 0, score weight of H^2 / max_exponential_h2
+  weight_categorical_kl: 1.0   # dimensionless >= 0, score weight of KL(Cat) / max_categorical_kl
+  merge_decay: 0.9             # dimensionless in (0, 1], factor on a landmark's weight at each merge
+  covariance_floor: 1.0e-8     # m^2, floor on covariance eigenvalues in the Gaussian divergences
