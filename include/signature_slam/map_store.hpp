@@ -9,12 +9,15 @@
 // header and size, integrity, application id, schema version, every row) and only then returns
 // a map; nothing is written to the file.
 //
-// File layout (schema version 1):
-//   landmark(id INTEGER PRIMARY KEY, first_seen INT, last_seen INT, observations INT, sig BLOB)
+// File layout (schema version 1): one row per landmark in one R*Tree table, the extent box as
+// the indexed columns and the signature in auxiliary columns (so a row, its index entry and a
+// landmark are one thing, updated by one statement):
+//   landmark  R*Tree(id, min_x, max_x, min_y, max_y, min_z, max_z,
+//                    +first_seen, +last_seen, +observations, +sig)
+//     box = mean +- kExtentSigmas marginal standard deviations (float32, rounded outwards)
+//     first_seen, last_seen: ns; observations: count
 //     sig = little-endian float32 mean[3], covariance upper triangle [xx xy xz yy yz zz], lambda,
 //           weight, colour_probs[V]  (4 (11 + V) bytes)
-//   landmark_box  R*Tree(id, min_x, max_x, min_y, max_y, min_z, max_z): the extent
-//     mean +- kExtentSigmas marginal standard deviations
 //   meta(key TEXT PRIMARY KEY, value INT): next_id, colour_bins
 //   PRAGMA application_id = kApplicationId, PRAGMA user_version = kSchemaVersion
 #pragma once

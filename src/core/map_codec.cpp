@@ -71,6 +71,11 @@ Box3 extent(const Landmark& lm) {
 }
 
 Landmark read_landmark(sqlite3_stmt* stmt) {
+  for (int column = 0; column < 4; ++column) {
+    if (sqlite3_column_type(stmt, column) != SQLITE_INTEGER) {
+      throw SqliteError("landmark row with a non-integer id, stamp or count");
+    }
+  }
   Landmark lm;
   lm.id = static_cast<std::uint64_t>(sqlite3_column_int64(stmt, 0));
   lm.first_seen = sqlite3_column_int64(stmt, 1);

@@ -75,7 +75,6 @@ std::int64_t meta_value(const std::string& path, sqlite3* db, const char* key) {
 bool box_contains(sqlite3_stmt* stmt, const Landmark& lm) {
   for (int axis = 0; axis < 3; ++axis) {
     const int lo = 5 + 2 * axis;
-    if (sqlite3_column_type(stmt, lo) == SQLITE_NULL) return false;
     const double m = lm.mean[axis];
     if (m < sqlite3_column_double(stmt, lo) || m > sqlite3_column_double(stmt, lo + 1))
       return false;
@@ -87,9 +86,8 @@ bool box_contains(sqlite3_stmt* stmt, const Landmark& lm) {
 std::size_t check_rows(const std::string& path, sqlite3* db, std::uint64_t next_id,
                        int colour_bins) {
   Stmt stmt = prepare(db,
-                      "SELECT l.id, l.first_seen, l.last_seen, l.observations, l.sig, b.min_x,"
-                      " b.max_x, b.min_y, b.max_y, b.min_z, b.max_z FROM landmark l"
-                      " LEFT JOIN landmark_box b ON b.id = l.id ORDER BY l.id");
+                      "SELECT id, first_seen, last_seen, observations, sig, min_x, max_x, min_y,"
+                      " max_y, min_z, max_z FROM landmark ORDER BY id");
   std::size_t count = 0;
   int rc = SQLITE_ROW;
   while ((rc = sqlite3_step(stmt.get())) == SQLITE_ROW) {
@@ -99,12 +97,10 @@ std::size_t check_rows(const std::string& path, sqlite3* db, std::uint64_t next_
     if (!problem.empty()) fail(path, where + problem);
     if (lm.id == 0 || lm.id >= next_id) fail(path, where + "id outside [1, next_id)");
     if (lm.colour_probs.size() != colour_bins) fail(path, where + "wrong number of colour bins");
-    if (!box_contains(stmt.get(), lm)) fail(path, where + "extent box missing or wrong");
+    if (!box_contains(stmt.get(), lm)) fail(path, where + "extent box does not contain the mean");
     ++count;
   }
   check(db, rc, "read landmarks", SQLITE_DONE);
-  const auto boxes = static_cast<std::size_t>(query_int(db, "SELECT count(*) FROM landmark_box"));
-  if (boxes != count) fail(path, "extent boxes without a landmark");
   return count;
 }
 

@@ -78,8 +78,7 @@ namespace signature_slam {
 /// The live map: an in-memory SQLite database and its prepared statements.
 struct MapStore::Impl {
   map_detail::Db db;
-  map_detail::Stmt insert_landmark, insert_box, update_landmark, update_box, select_one, select_box,
-      select_all;
+  map_detail::Stmt insert, update, select_one, select_box, select_all;
   std::uint64_t next_id = 1;
   int colour_bins = -1;
   std::size_t count = 0;

@@ -42,15 +42,15 @@ std::int64_t query_int(sqlite3* db, const char* sql) {
 }
 
 void create_schema(sqlite3* db) {
-  const std::string pragmas =
-      "PRAGMA application_id = " + std::to_string(MapStore::kApplicationId) +
-      "; PRAGMA user_version = " + std::to_string(MapStore::kSchemaVersion);
+  // 2 KiB pages: the smallest file at both 1,000 and 10,000 landmarks (measured, BENCHMARKS.md).
+  const std::string pragmas = "PRAGMA page_size = 2048; PRAGMA application_id = " +
+                              std::to_string(MapStore::kApplicationId) +
+                              "; PRAGMA user_version = " + std::to_string(MapStore::kSchemaVersion);
   exec(db, pragmas.c_str());
+  // One R*Tree row per landmark: the extent box indexed, the signature in auxiliary columns.
   exec(db,
-       "CREATE TABLE landmark(id INTEGER PRIMARY KEY, first_seen INT NOT NULL,"
-       " last_seen INT NOT NULL, observations INT NOT NULL, sig BLOB NOT NULL);"
-       "CREATE VIRTUAL TABLE landmark_box USING rtree(id, min_x, max_x, min_y, max_y, min_z,"
-       " max_z);"
+       "CREATE VIRTUAL TABLE landmark USING rtree(id, min_x, max_x, min_y, max_y, min_z, max_z,"
+       " +first_seen, +last_seen, +observations, +sig);"
        "CREATE TABLE meta(key TEXT PRIMARY KEY, value INT NOT NULL) WITHOUT ROWID;");
 }
 
@@ -60,46 +60,39 @@ using namespace map_detail;
 
 MapStore::Impl::Impl(Db database)
     : db(std::move(database)),
-      insert_landmark(prepare(db.get(),
-                              "INSERT INTO landmark(id, first_seen, last_seen, observations, sig)"
-                              " VALUES(?1, ?2, ?3, ?4, ?5)")),
-      insert_box(prepare(db.get(), "INSERT INTO landmark_box VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7)")),
-      update_landmark(prepare(db.get(),
-                              "UPDATE landmark SET first_seen = ?2, last_seen = ?3,"
-                              " observations = ?4, sig = ?5 WHERE id = ?1")),
-      update_box(prepare(db.get(),
-                         "UPDATE landmark_box SET min_x = ?2, max_x = ?3, min_y = ?4,"
-                         " max_y = ?5, min_z = ?6, max_z = ?7 WHERE id = ?1")),
+      insert(prepare(db.get(),
+                     "INSERT INTO landmark VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)")),
+      update(prepare(db.get(),
+                     "UPDATE landmark SET min_x = ?2, max_x = ?3, min_y = ?4, max_y = ?5,"
+                     " min_z = ?6, max_z = ?7, first_seen = ?8, last_seen = ?9,"
+                     " observations = ?10, sig = ?11 WHERE id = ?1")),
       select_one(prepare(db.get(),
                          "SELECT id, first_seen, last_seen, observations, sig FROM landmark"
                          " WHERE id = ?1")),
       select_box(prepare(db.get(),
-                         "SELECT l.id, l.first_seen, l.last_seen, l.observations, l.sig"
-                         " FROM landmark_box b JOIN landmark l ON l.id = b.id"
-                         " WHERE b.max_x >= ?1 AND b.min_x <= ?2 AND b.max_y >= ?3"
-                         " AND b.min_y <= ?4 AND b.max_z >= ?5 AND b.min_z <= ?6 ORDER BY l.id")),
+                         "SELECT id, first_seen, last_seen, observations, sig FROM landmark"
+                         " WHERE max_x >= ?1 AND min_x <= ?2 AND max_y >= ?3 AND min_y <= ?4"
+                         " AND max_z >= ?5 AND min_z <= ?6 ORDER BY id")),
       select_all(prepare(db.get(),
                          "SELECT id, first_seen, last_seen, observations, sig FROM landmark"
                          " ORDER BY id")) {}
 
 namespace {
 
-void bind_row(sqlite3* db, sqlite3_stmt* lm_stmt, sqlite3_stmt* box_stmt, const Landmark& lm) {
+// Binds the 11 columns of a landmark row (see create_schema) to `stmt`.
+void bind_row(sqlite3* db, sqlite3_stmt* stmt, const Landmark& lm) {
   const std::vector<unsigned char> sig = encode_signature(lm);
-  const auto id = static_cast<sqlite3_int64>(lm.id);
-  check(db, sqlite3_bind_int64(lm_stmt, 1, id), "bind");
-  check(db, sqlite3_bind_int64(lm_stmt, 2, lm.first_seen), "bind");
-  check(db, sqlite3_bind_int64(lm_stmt, 3, lm.last_seen), "bind");
-  check(db, sqlite3_bind_int64(lm_stmt, 4, lm.observations), "bind");
-  check(db,
-        sqlite3_bind_blob(lm_stmt, 5, sig.data(), static_cast<int>(sig.size()), SQLITE_TRANSIENT),
-        "bind");
   const Box3 box = extent(lm);
-  check(db, sqlite3_bind_int64(box_stmt, 1, id), "bind");
+  check(db, sqlite3_bind_int64(stmt, 1, static_cast<sqlite3_int64>(lm.id)), "bind");
   for (int axis = 0; axis < 3; ++axis) {
-    check(db, sqlite3_bind_double(box_stmt, 2 + 2 * axis, box.min[axis]), "bind");
-    check(db, sqlite3_bind_double(box_stmt, 3 + 2 * axis, box.max[axis]), "bind");
+    check(db, sqlite3_bind_double(stmt, 2 + 2 * axis, box.min[axis]), "bind");
+    check(db, sqlite3_bind_double(stmt, 3 + 2 * axis, box.max[axis]), "bind");
   }
+  check(db, sqlite3_bind_int64(stmt, 8, lm.first_seen), "bind");
+  check(db, sqlite3_bind_int64(stmt, 9, lm.last_seen), "bind");
+  check(db, sqlite3_bind_int64(stmt, 10, lm.observations), "bind");
+  check(db, sqlite3_bind_blob(stmt, 11, sig.data(), static_cast<int>(sig.size()), SQLITE_TRANSIENT),
+        "bind");
 }
 
 void check_landmark(const Landmark& lm, int colour_bins) {
@@ -109,19 +102,6 @@ void check_landmark(const Landmark& lm, int colour_bins) {
     throw std::invalid_argument("landmark has " + std::to_string(lm.colour_probs.size()) +
                                 " colour bins, the map " + std::to_string(colour_bins));
   }
-}
-
-// Runs `body` inside a savepoint: either all of its statements take effect or none.
-template <class Body>
-void atomically(sqlite3* db, Body&& body) {
-  exec(db, "SAVEPOINT row_write");
-  try {
-    body();
-  } catch (...) {
-    exec(db, "ROLLBACK TO row_write; RELEASE row_write");
-    throw;
-  }
-  exec(db, "RELEASE row_write");
 }
 
 std::vector<Landmark> read_all(sqlite3* db, sqlite3_stmt* stmt) {
@@ -150,12 +130,9 @@ std::uint64_t MapStore::add(const Landmark& landmark) {
   Landmark lm = landmark;
   lm.id = impl_->next_id;
   sqlite3* db = impl_->db.get();
-  atomically(db, [&] {
-    StmtScope s1(impl_->insert_landmark.get()), s2(impl_->insert_box.get());
-    bind_row(db, impl_->insert_landmark.get(), impl_->insert_box.get(), lm);
-    check(db, sqlite3_step(impl_->insert_landmark.get()), "insert landmark", SQLITE_DONE);
-    check(db, sqlite3_step(impl_->insert_box.get()), "insert landmark box", SQLITE_DONE);
-  });
+  StmtScope scope(impl_->insert.get());
+  bind_row(db, impl_->insert.get(), lm);
+  check(db, sqlite3_step(impl_->insert.get()), "insert landmark", SQLITE_DONE);
   impl_->colour_bins = static_cast<int>(lm.colour_probs.size());
   ++impl_->count;
   return impl_->next_id++;
@@ -164,15 +141,12 @@ std::uint64_t MapStore::add(const Landmark& landmark) {
 void MapStore::update(const Landmark& landmark) {
   check_landmark(landmark, impl_->colour_bins);
   sqlite3* db = impl_->db.get();
-  atomically(db, [&] {
-    StmtScope s1(impl_->update_landmark.get()), s2(impl_->update_box.get());
-    bind_row(db, impl_->update_landmark.get(), impl_->update_box.get(), landmark);
-    check(db, sqlite3_step(impl_->update_landmark.get()), "update landmark", SQLITE_DONE);
-    if (sqlite3_changes(db) != 1) {
-      throw std::out_of_range("no landmark with id " + std::to_string(landmark.id));
-    }
-    check(db, sqlite3_step(impl_->update_box.get()), "update landmark box", SQLITE_DONE);
-  });
+  StmtScope scope(impl_->update.get());
+  bind_row(db, impl_->update.get(), landmark);
+  check(db, sqlite3_step(impl_->update.get()), "update landmark", SQLITE_DONE);
+  if (sqlite3_changes(db) != 1) {
+    throw std::out_of_range("no landmark with id " + std::to_string(landmark.id));
+  }
 }
 
 Landmark MapStore::get(std::uint64_t id) const {
@@ -218,7 +192,7 @@ Box3 MapStore::bounds() const {
   if (impl_->count == 0) return box;
   Stmt stmt = prepare(impl_->db.get(),
                       "SELECT min(min_x), max(max_x), min(min_y), max(max_y), min(min_z),"
-                      " max(max_z) FROM landmark_box");
+                      " max(max_z) FROM landmark");
   check(impl_->db.get(), sqlite3_step(stmt.get()), "bounds", SQLITE_ROW);
   for (int axis = 0; axis < 3; ++axis) {
     box.min[axis] = sqlite3_column_double(stmt.get(), 2 * axis);
