@@ -1,0 +1,199 @@
+// EKF-SLAM over matched environment signatures (MODEL.md section 7; thesis 5.3).
+//
+// State: the robot pose T_map_base and the 3-D positions of the active landmarks in the map
+// frame, with their full joint covariance. Two pose models: "planar" (x, y, yaw; a wheeled base
+// on the z = 0 plane, the thesis's Turtlebot) and "6dof" (position + rotation, error state
+// [dp (map frame), dtheta (base frame, R = R_nominal Exp(dtheta))]).
+//
+// Bounded cost: at most `max_active_landmarks` landmarks are in the state; a landmark unseen for
+// `eviction_age_s` leaves it and re-enters through the inverse measurement model, under the same
+// id, when it is observed again. Per-frame cost depends on the active landmarks only.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "signature_slam/config.hpp"
+#include "signature_slam/types.hpp"
+
+namespace signature_slam {
+
+enum class PoseModel { kPlanar, kSixDof };
+
+struct EkfConfig {
+  static constexpr const char* kSection = "ekf";
+  std::string pose_model = "planar";   // name, "planar" (x, y, yaw) or "6dof"
+  double odom_trans_floor = 0.002;     // m, translation noise std of any odometry increment
+  double odom_trans_per_m = 0.05;      // m/m, translation noise std per metre travelled
+  double odom_trans_per_rad = 0.01;    // m/rad, translation noise std per radian turned
+  double odom_rot_floor = 0.002;       // rad, rotation noise std of any odometry increment
+  double odom_rot_per_rad = 0.05;      // rad/rad, rotation noise std per radian turned
+  double odom_rot_per_m = 0.02;        // rad/m, rotation noise std per metre travelled
+  double meas_floor = 0.01;            // m, sensor noise std of a landmark position at depth 0
+  double meas_depth_coeff = 1.425e-3;  // 1/m, std growth with depth^2 (Kinect: 1.425e-3 z^2)
+  double gate_chi2 = 11.345;           // dimensionless, Mahalanobis^2 gate (chi2, 3 dof, 99 %)
+  int max_active_landmarks = 500;      // landmarks, cap on the landmarks in the state
+  double eviction_age_s = 60.0;        // s, a landmark unseen this long leaves the state
+
+  PoseModel model() const { return pose_model == "6dof" ? PoseModel::kSixDof : PoseModel::kPlanar; }
+
+  void validate() const {
+    require(pose_model == "planar" || pose_model == "6dof", "ekf/pose_model",
+            "must be \"planar\" or \"6dof\", got \"" + pose_model + "\"");
+    require(odom_trans_floor > 0.0, "ekf/odom_trans_floor", "must be > 0");
+    require(odom_trans_per_m >= 0.0, "ekf/odom_trans_per_m", "must be >= 0");
+    require(odom_trans_per_rad >= 0.0, "ekf/odom_trans_per_rad", "must be >= 0");
+    require(odom_rot_floor > 0.0, "ekf/odom_rot_floor", "must be > 0");
+    require(odom_rot_per_rad >= 0.0, "ekf/odom_rot_per_rad", "must be >= 0");
+    require(odom_rot_per_m >= 0.0, "ekf/odom_rot_per_m", "must be >= 0");
+    require(meas_floor > 0.0, "ekf/meas_floor", "must be > 0");
+    require(meas_depth_coeff >= 0.0, "ekf/meas_depth_coeff", "must be >= 0");
+    require(gate_chi2 > 0.0, "ekf/gate_chi2", "must be > 0");
+    require(max_active_landmarks >= 1, "ekf/max_active_landmarks", "must be >= 1");
+    require(eviction_age_s > 0.0, "ekf/eviction_age_s", "must be > 0");
+  }
+
+  template <class V>
+  void visit(V&& v) {
+    v("pose_model", pose_model);
+    v("odom_trans_floor", odom_trans_floor);
+    v("odom_trans_per_m", odom_trans_per_m);
+    v("odom_trans_per_rad", odom_trans_per_rad);
+    v("odom_rot_floor", odom_rot_floor);
+    v("odom_rot_per_rad", odom_rot_per_rad);
+    v("odom_rot_per_m", odom_rot_per_m);
+    v("meas_floor", meas_floor);
+    v("meas_depth_coeff", meas_depth_coeff);
+    v("gate_chi2", gate_chi2);
+    v("max_active_landmarks", max_active_landmarks);
+    v("eviction_age_s", eviction_age_s);
+  }
+};
+
+/// The frame a landmark measurement is expressed in.
+enum class MeasurementFrame { kBase, kCamera };
+
+/// One matched (or new) cluster of a frame: its mean and spread as seen from the robot.
+struct LandmarkMeasurement {
+  std::uint64_t landmark_id = 0;                         // id of the landmark (decision layer)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();    // m, cluster mean in `frame`
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // m^2, cluster spread E[Sigma] in `frame`
+  std::size_t n_points = 0;                              // points in the cluster (>= 1)
+  MeasurementFrame frame = MeasurementFrame::kCamera;    // frame of position and covariance
+};
+
+enum class MeasurementStatus {
+  kAccepted,         // EKF update applied
+  kAdded,            // new landmark entered the state (inverse measurement model)
+  kReinserted,       // an evicted landmark re-entered the state (inverse measurement model)
+  kGated,            // Mahalanobis distance above ekf/gate_chi2: association rejected
+  kInvalid,          // NaN/inf position or covariance, or no points: rejected
+  kUnknownLandmark,  // update for an id that was never in the state: rejected
+  kDuplicate,        // add for an id already in the state, or twice in one frame: rejected
+  kStateFull,        // no room: every active landmark was seen this frame: rejected
+};
+
+struct MeasurementOutcome {
+  std::uint64_t landmark_id = 0;
+  MeasurementStatus status = MeasurementStatus::kInvalid;
+  double mahalanobis2 = 0.0;  // dimensionless, innovation nu^T S^-1 nu (updates only)
+};
+
+struct FrameResult {
+  std::vector<MeasurementOutcome> outcomes;  // one per measurement, in input order
+  std::vector<std::uint64_t> evicted;        // landmarks that left the state in this call
+};
+
+/// Running totals since construction.
+struct EkfCounters {
+  std::size_t predictions = 0;
+  std::size_t accepted = 0;
+  std::size_t added = 0;
+  std::size_t reinserted = 0;
+  std::size_t gated = 0;
+  std::size_t invalid = 0;
+  std::size_t unknown = 0;
+  std::size_t duplicate = 0;
+  std::size_t state_full = 0;
+  std::size_t evicted = 0;
+};
+
+class EkfSlam {
+ public:
+  /// Validates `config` (ConfigError) and `T_base_camera` (std::invalid_argument). The robot
+  /// starts at the map origin with zero pose covariance (the map frame is the start pose).
+  explicit EkfSlam(const EkfConfig& config,
+                   const Eigen::Isometry3d& T_base_camera = Eigen::Isometry3d::Identity());
+
+  /// Prediction with the odometry increment T_prev_curr (base frame of the previous frame to the
+  /// current one). The planar model uses its x, y and yaw. Throws std::invalid_argument, state
+  /// unchanged, for a non-finite or non-rigid increment or a stamp before the last one.
+  void predict(const Eigen::Isometry3d& T_prev_curr, StampNs stamp);
+
+  /// Sequential EKF updates (Joseph form) with the matched landmarks of one frame. An id that was
+  /// evicted re-enters the state; an id never seen is rejected. Landmarks unseen for
+  /// ekf/eviction_age_s leave the state afterwards. Throws std::invalid_argument, state
+  /// unchanged, for a stamp before the last one.
+  FrameResult update(StampNs stamp, const std::vector<LandmarkMeasurement>& matched);
+
+  /// New landmarks enter the state through the inverse measurement model. When the state is
+  /// full the least recently seen landmark not seen at `stamp` is evicted to make room.
+  FrameResult add_landmarks(StampNs stamp, const std::vector<LandmarkMeasurement>& fresh);
+
+  PoseModel pose_model() const { return model_; }
+  const Eigen::Isometry3d& T_map_base() const { return T_map_base_; }
+  const Eigen::Isometry3d& T_base_camera() const { return T_base_camera_; }
+  /// Pose block of the covariance: planar (x, y, yaw); 6dof (dp map frame, dtheta base frame).
+  Eigen::MatrixXd pose_covariance() const;
+  /// The full joint covariance, pose first, then the landmarks in landmark_ids() order.
+  Eigen::MatrixXd covariance() const;
+  Eigen::Index state_dimension() const { return dim_; }
+  std::vector<std::uint64_t> landmark_ids() const { return slot_ids_; }
+  bool has_landmark(std::uint64_t id) const { return slots_.count(id) > 0; }
+  /// Throw std::out_of_range for an id not in the state.
+  Eigen::Vector3d landmark_position(std::uint64_t id) const;
+  Eigen::Matrix3d landmark_covariance(std::uint64_t id) const;
+  const EkfCounters& counters() const { return counters_; }
+
+ private:
+  struct Prepared {
+    Eigen::Vector3d z;  // m, base frame
+    Eigen::Matrix3d R;  // m^2, base frame
+  };
+  std::optional<Prepared> prepare(const LandmarkMeasurement& m) const;
+  void check_stamp(StampNs stamp, const char* what) const;
+  MeasurementOutcome update_one(const LandmarkMeasurement& m, StampNs stamp);
+  MeasurementOutcome insert(const LandmarkMeasurement& m, StampNs stamp, MeasurementStatus ok,
+                            FrameResult& result);
+  void insert_prepared(std::uint64_t id, const Prepared& p, StampNs stamp);
+  void evict_slot(std::size_t slot, FrameResult& result);
+  void evict_stale(StampNs stamp, FrameResult& result);
+  void reserve(Eigen::Index dim);
+  Eigen::MatrixXd sym_cols(Eigen::Index c0, Eigen::Index w) const;
+  void set_sym_cols(Eigen::Index c0, const Eigen::MatrixXd& cols);
+  void count(MeasurementStatus status);
+
+  EkfConfig config_;
+  PoseModel model_;
+  Eigen::Index pose_dim_;
+  Eigen::Isometry3d T_base_camera_;
+  Eigen::Isometry3d T_map_base_ = Eigen::Isometry3d::Identity();
+  // Lower triangle of the joint covariance, in the top-left dim_ x dim_ corner (capacity grows).
+  Eigen::MatrixXd P_;
+  Eigen::Index dim_;
+  std::vector<Eigen::Vector3d> positions_;  // m, map frame, per slot
+  std::vector<std::uint64_t> slot_ids_;     // landmark id per slot
+  std::vector<StampNs> last_seen_;          // ns, per slot
+  std::unordered_map<std::uint64_t, std::size_t> slots_;
+  std::unordered_set<std::uint64_t> evicted_ids_;
+  std::optional<StampNs> last_stamp_;
+  EkfCounters counters_;
+};
+
+}  // namespace signature_slam

@@ -1,0 +1,144 @@
+// EkfSlam: construction, prediction (MODEL.md section 7), accessors and the storage of the joint
+// covariance (its lower triangle only, so that every update keeps it exactly symmetric).
+#include <stdexcept>
+#include <string>
+
+#include "signature_slam/ekf.hpp"
+#include "signature_slam/ekf_models.hpp"
+
+namespace signature_slam {
+namespace {
+
+constexpr Eigen::Index kInitialLandmarkCapacity = 16;
+
+void require_rigid(const Eigen::Isometry3d& T, const std::string& what) {
+  const Eigen::Matrix4d M = T.matrix();
+  if (!M.allFinite()) throw std::invalid_argument(what + ": not finite (NaN or infinity)");
+  const Eigen::Matrix3d R = M.topLeftCorner<3, 3>();
+  const bool orthonormal =
+      (R * R.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-6;
+  const bool last_row = M.row(3).isApprox(Eigen::RowVector4d(0.0, 0.0, 0.0, 1.0));
+  if (!orthonormal || R.determinant() <= 0.0 || !last_row) {
+    throw std::invalid_argument(what + ": not a rigid transform (rotation not orthonormal)");
+  }
+}
+
+}  // namespace
+
+EkfSlam::EkfSlam(const EkfConfig& config, const Eigen::Isometry3d& T_base_camera)
+    : config_(config), T_base_camera_(T_base_camera) {
+  config_.validate();
+  require_rigid(T_base_camera, "EkfSlam: T_base_camera");
+  model_ = config_.model();
+  pose_dim_ = ekf::pose_dim(model_);
+  dim_ = pose_dim_;
+  const Eigen::Index capacity = pose_dim_ + 3 * std::min<Eigen::Index>(config_.max_active_landmarks,
+                                                                       kInitialLandmarkCapacity);
+  P_ = Eigen::MatrixXd::Zero(capacity, capacity);
+}
+
+void EkfSlam::check_stamp(StampNs stamp, const char* what) const {
+  if (last_stamp_ && stamp < *last_stamp_) {
+    throw std::invalid_argument(std::string("EkfSlam::") + what + ": stamp " +
+                                std::to_string(stamp) + " ns is before the last one (" +
+                                std::to_string(*last_stamp_) + " ns)");
+  }
+}
+
+void EkfSlam::predict(const Eigen::Isometry3d& T_prev_curr, StampNs stamp) {
+  require_rigid(T_prev_curr, "EkfSlam::predict: odometry increment T_prev_curr");
+  check_stamp(stamp, "predict");
+  const ekf::MotionJacobians J = ekf::motion_jacobians(model_, T_map_base_, T_prev_curr);
+  const Eigen::MatrixXd Q = ekf::odometry_noise(config_, model_, T_prev_curr);
+  const Eigen::Index p = pose_dim_;
+  const Eigen::MatrixXd Pxx = P_.topLeftCorner(p, p).selfadjointView<Eigen::Lower>();
+  // P_xx' = F P_xx F^T + G Q G^T; P_lx' = P_lx F^T (landmarks do not move).
+  const Eigen::MatrixXd Pxx_new = J.F * Pxx * J.F.transpose() + J.G * Q * J.G.transpose();
+  P_.block(p, 0, dim_ - p, p) = P_.block(p, 0, dim_ - p, p) * J.F.transpose();
+  P_.topLeftCorner(p, p).triangularView<Eigen::Lower>() = Pxx_new;
+  T_map_base_ = ekf::compose(model_, T_map_base_, T_prev_curr);
+  last_stamp_ = stamp;
+  ++counters_.predictions;
+}
+
+Eigen::MatrixXd EkfSlam::pose_covariance() const {
+  return P_.topLeftCorner(pose_dim_, pose_dim_).selfadjointView<Eigen::Lower>();
+}
+
+Eigen::MatrixXd EkfSlam::covariance() const {
+  return P_.topLeftCorner(dim_, dim_).selfadjointView<Eigen::Lower>();
+}
+
+Eigen::Vector3d EkfSlam::landmark_position(std::uint64_t id) const {
+  const auto it = slots_.find(id);
+  if (it == slots_.end()) {
+    throw std::out_of_range("EkfSlam: landmark " + std::to_string(id) + " is not in the state");
+  }
+  return positions_[it->second];
+}
+
+Eigen::Matrix3d EkfSlam::landmark_covariance(std::uint64_t id) const {
+  const auto it = slots_.find(id);
+  if (it == slots_.end()) {
+    throw std::out_of_range("EkfSlam: landmark " + std::to_string(id) + " is not in the state");
+  }
+  const Eigen::Index c = pose_dim_ + 3 * static_cast<Eigen::Index>(it->second);
+  return P_.block<3, 3>(c, c).selfadjointView<Eigen::Lower>();
+}
+
+void EkfSlam::reserve(Eigen::Index dim) {
+  if (P_.rows() >= dim) return;
+  const Eigen::Index max_dim =
+      pose_dim_ + 3 * static_cast<Eigen::Index>(config_.max_active_landmarks);
+  const Eigen::Index capacity = std::max(dim, std::min(2 * P_.rows(), max_dim));
+  P_.conservativeResize(capacity, capacity);
+}
+
+Eigen::MatrixXd EkfSlam::sym_cols(Eigen::Index c0, Eigen::Index w) const {
+  Eigen::MatrixXd out(dim_, w);
+  for (Eigen::Index k = 0; k < w; ++k) {
+    const Eigen::Index c = c0 + k;
+    out.col(k).tail(dim_ - c) = P_.col(c).segment(c, dim_ - c);
+    out.col(k).head(c) = P_.row(c).head(c).transpose();
+  }
+  return out;
+}
+
+void EkfSlam::set_sym_cols(Eigen::Index c0, const Eigen::MatrixXd& cols) {
+  for (Eigen::Index k = 0; k < cols.cols(); ++k) {
+    const Eigen::Index c = c0 + k;
+    P_.col(c).segment(c, dim_ - c) = cols.col(k).tail(dim_ - c);
+    P_.row(c).head(c) = cols.col(k).head(c).transpose();
+  }
+}
+
+void EkfSlam::count(MeasurementStatus status) {
+  switch (status) {
+    case MeasurementStatus::kAccepted:
+      ++counters_.accepted;
+      break;
+    case MeasurementStatus::kAdded:
+      ++counters_.added;
+      break;
+    case MeasurementStatus::kReinserted:
+      ++counters_.reinserted;
+      break;
+    case MeasurementStatus::kGated:
+      ++counters_.gated;
+      break;
+    case MeasurementStatus::kInvalid:
+      ++counters_.invalid;
+      break;
+    case MeasurementStatus::kUnknownLandmark:
+      ++counters_.unknown;
+      break;
+    case MeasurementStatus::kDuplicate:
+      ++counters_.duplicate;
+      break;
+    case MeasurementStatus::kStateFull:
+      ++counters_.state_full;
+      break;
+  }
+}
+
+}  // namespace signature_slam
