@@ -1,0 +1,313 @@
+// EkfSlam: updates against closed forms and against a dense reference EKF, gating, bad input
+// (the state is unchanged after each), landmark cap and eviction.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "signature_slam/ekf.hpp"
+#include "signature_slam/ekf_models.hpp"
+
+namespace signature_slam {
+namespace {
+
+constexpr StampNs kSecond = 1'000'000'000;
+
+LandmarkMeasurement base_measurement(std::uint64_t id, const Eigen::Vector3d& z) {
+  LandmarkMeasurement m;
+  m.landmark_id = id;
+  m.position = z;
+  m.covariance = Eigen::Vector3d(0.02, 0.03, 0.01).asDiagonal();
+  m.n_points = 50;
+  m.frame = MeasurementFrame::kBase;
+  return m;
+}
+
+// A filter with a correlated state: moved, three landmarks added and re-observed.
+EkfSlam correlated_filter(const EkfConfig& cfg) {
+  EkfSlam ekf(cfg);
+  ekf.add_landmarks(0, {base_measurement(1, {2.0, 0.5, 0.3}), base_measurement(2, {3.0, -1.0, 0.6}),
+                        base_measurement(3, {1.5, 1.2, 0.2})});
+  ekf.predict(ekf::planar_pose(0.4, 0.1, 0.2), kSecond);
+  ekf.update(kSecond, {base_measurement(1, ekf::observe(ekf.T_map_base(), {2.02, 0.49, 0.3}))});
+  ekf.predict(ekf::planar_pose(0.3, -0.05, -0.1), 2 * kSecond);
+  return ekf;
+}
+
+struct Snapshot {
+  Eigen::Isometry3d T;
+  Eigen::MatrixXd P;
+  std::vector<std::uint64_t> ids;
+  std::vector<Eigen::Vector3d> positions;
+
+  explicit Snapshot(const EkfSlam& e)
+      : T(e.T_map_base()), P(e.covariance()), ids(e.landmark_ids()) {
+    for (std::uint64_t id : ids) positions.push_back(e.landmark_position(id));
+  }
+  void expect_same(const EkfSlam& e) const {
+    EXPECT_TRUE(e.T_map_base().isApprox(T, 0.0));
+    EXPECT_EQ(e.covariance(), P);
+    ASSERT_EQ(e.landmark_ids(), ids);
+    for (std::size_t i = 0; i < ids.size(); ++i)
+      EXPECT_EQ(e.landmark_position(ids[i]), positions[i]);
+  }
+};
+
+TEST(EkfSlam, ConfigIsValidatedAtConstruction) {
+  const auto error_of = [](EkfConfig cfg) -> std::string {
+    try {
+      EkfSlam ekf(cfg);
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EkfConfig cfg;
+  cfg.odom_trans_floor = 0.0;
+  EXPECT_NE(error_of(cfg).find("ekf/odom_trans_floor"), std::string::npos);
+  cfg = EkfConfig{};
+  cfg.meas_floor = -0.01;
+  EXPECT_NE(error_of(cfg).find("ekf/meas_floor"), std::string::npos);
+  cfg = EkfConfig{};
+  cfg.odom_rot_floor = 0.0;
+  EXPECT_NE(error_of(cfg).find("ekf/odom_rot_floor"), std::string::npos);
+  cfg = EkfConfig{};
+  cfg.odom_rot_per_m = -1.0;
+  EXPECT_NE(error_of(cfg).find("ekf/odom_rot_per_m"), std::string::npos);
+  cfg = EkfConfig{};
+  cfg.pose_model = "7dof";
+  EXPECT_NE(error_of(cfg).find("ekf/pose_model"), std::string::npos);
+  cfg = EkfConfig{};
+  cfg.max_active_landmarks = 0;
+  EXPECT_NE(error_of(cfg).find("ekf/max_active_landmarks"), std::string::npos);
+  EXPECT_EQ(error_of(EkfConfig{}), "");
+  Eigen::Isometry3d skewed = Eigen::Isometry3d::Identity();
+  skewed.linear()(0, 1) = 0.5;
+  EXPECT_THROW(EkfSlam(EkfConfig{}, skewed), std::invalid_argument);
+}
+
+// With no pose uncertainty a landmark's covariance is the measurement noise R, and a second,
+// equally noisy measurement halves it and averages the positions (information fusion).
+TEST(EkfSlam, TwoMeasurementsFuseInClosedForm) {
+  const EkfConfig cfg;
+  EkfSlam ekf(cfg);
+  const LandmarkMeasurement a = base_measurement(7, {2.0, 0.5, 0.3});
+  LandmarkMeasurement b = a;
+  b.position = {2.02, 0.49, 0.32};
+  const Eigen::Matrix3d R = ekf::measurement_noise(cfg, a.covariance, a.n_points, 0.3);
+  ASSERT_EQ(ekf.add_landmarks(0, {a}).outcomes.at(0).status, MeasurementStatus::kAdded);
+  EXPECT_TRUE(ekf.landmark_covariance(7).isApprox(R, 1e-12));
+  // depth = z of the base-frame point: T_base_camera is the identity here; b's depth is 0.32.
+  const Eigen::Matrix3d Rb = ekf::measurement_noise(cfg, b.covariance, b.n_points, 0.32);
+  const FrameResult r = ekf.update(0, {b});
+  ASSERT_EQ(r.outcomes.at(0).status, MeasurementStatus::kAccepted);
+  const Eigen::Matrix3d fused = (R.inverse() + Rb.inverse()).inverse();
+  EXPECT_TRUE(ekf.landmark_covariance(7).isApprox(fused, 1e-10));
+  const Eigen::Vector3d mean = fused * (R.inverse() * a.position + Rb.inverse() * b.position);
+  EXPECT_TRUE(ekf.landmark_position(7).isApprox(mean, 1e-10));
+  const Eigen::Vector3d nu = b.position - a.position;
+  EXPECT_NEAR(r.outcomes[0].mahalanobis2, nu.dot((R + Rb).inverse() * nu), 1e-9);
+  EXPECT_NEAR(ekf.pose_covariance().norm(), 0.0, 1e-15);
+}
+
+// The structured O(n^2) update equals the textbook EKF with the dense H and Joseph form.
+void expect_matches_dense_update(const EkfConfig& cfg) {
+  EkfSlam ekf = correlated_filter(cfg);
+  const Eigen::Index p = ekf::pose_dim(ekf.pose_model());
+  const Eigen::Isometry3d T = ekf.T_map_base();
+  const Eigen::MatrixXd P = ekf.covariance();
+  const Eigen::Vector3d m2 = ekf.landmark_position(2);
+  const LandmarkMeasurement z =
+      base_measurement(2, ekf::observe(T, m2) + Eigen::Vector3d(0.03, -0.02, 0.01));
+  const Eigen::Matrix3d R = ekf::measurement_noise(cfg, z.covariance, z.n_points, z.position.z());
+  const ekf::ObservationJacobians J = ekf::observation_jacobians(ekf.pose_model(), T, m2);
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(3, P.rows());
+  H.leftCols(p) = J.H_pose;
+  H.block(0, p + 3, 3, 3) = J.H_landmark;  // landmark 2 is the second slot
+  const Eigen::MatrixXd S = H * P * H.transpose() + R;
+  const Eigen::MatrixXd K = P * H.transpose() * S.inverse();
+  const Eigen::MatrixXd IKH = Eigen::MatrixXd::Identity(P.rows(), P.cols()) - K * H;
+  const Eigen::MatrixXd P_ref = IKH * P * IKH.transpose() + K * R * K.transpose();
+  const Eigen::VectorXd dx = K * (z.position - ekf::observe(T, m2));
+
+  ASSERT_EQ(ekf.update(3 * kSecond, {z}).outcomes.at(0).status, MeasurementStatus::kAccepted);
+  EXPECT_LT((ekf.covariance() - P_ref).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_TRUE(ekf::local(ekf.pose_model(), T, ekf.T_map_base()).isApprox(dx.head(p), 1e-9));
+  EXPECT_TRUE(ekf.landmark_position(3).isApprox(
+      Snapshot(correlated_filter(cfg)).positions[2] + dx.segment<3>(p + 6), 1e-9));
+}
+
+TEST(EkfSlam, StructuredUpdateMatchesDenseJosephForm) {
+  EkfConfig cfg;
+  expect_matches_dense_update(cfg);
+  cfg.pose_model = "6dof";
+  expect_matches_dense_update(cfg);
+}
+
+// The same cluster given in the camera frame (with its spread) or in the base frame gives the
+// same filter state.
+TEST(EkfSlam, CameraAndBaseFrameMeasurementsAgree) {
+  Eigen::Isometry3d T_bc = Eigen::Isometry3d::Identity();
+  T_bc.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // optical frame: z forward, x right, y down
+  T_bc.translation() = Eigen::Vector3d(0.1, 0.0, 0.5);
+  const EkfConfig cfg;
+  EkfSlam via_camera(cfg, T_bc);
+  EkfSlam via_base(cfg, T_bc);
+  LandmarkMeasurement cam = base_measurement(4, {0.2, -0.1, 2.5});
+  cam.frame = MeasurementFrame::kCamera;
+  cam.covariance << 0.02, 0.005, 0.0, 0.005, 0.03, 0.001, 0.0, 0.001, 0.01;
+  LandmarkMeasurement base = cam;
+  base.frame = MeasurementFrame::kBase;
+  base.position = T_bc * cam.position;
+  base.covariance = T_bc.linear() * cam.covariance * T_bc.linear().transpose();
+  for (EkfSlam* e : {&via_camera, &via_base}) e->predict(ekf::planar_pose(0.2, 0.0, 0.1), 1);
+  via_camera.add_landmarks(1, {cam});
+  via_base.add_landmarks(1, {base});
+  EXPECT_TRUE(via_camera.covariance().isApprox(via_base.covariance(), 1e-12));
+  EXPECT_TRUE(via_camera.landmark_position(4).isApprox(via_base.landmark_position(4), 1e-12));
+  // The depth floor uses the camera depth 2.5 m: sigma = 0.01 + 1.425e-3 * 6.25.
+  const double s = 0.01 + 1.425e-3 * 6.25;
+  const Eigen::Matrix3d R = T_bc.linear() *
+                            (cam.covariance / 50.0 + s * s * Eigen::Matrix3d::Identity()) *
+                            T_bc.linear().transpose();
+  const ekf::InverseJacobians J =
+      ekf::inverse_jacobians(PoseModel::kPlanar, via_base.T_map_base(), base.position);
+  const Eigen::Matrix3d expected =
+      J.G_pose * via_base.pose_covariance() * J.G_pose.transpose() + J.G_z * R * J.G_z.transpose();
+  EXPECT_TRUE(via_base.landmark_covariance(4).isApprox(expected, 1e-12));
+}
+
+TEST(EkfSlam, GatingRejectsAnInconsistentAssociation) {
+  EkfSlam ekf = correlated_filter(EkfConfig{});
+  const Snapshot before(ekf);
+  // Landmark 1 predicted near (1.3, 0.2, 0.3) in the base frame; 1.5 m away is beyond the gate.
+  const Eigen::Vector3d z =
+      ekf::observe(ekf.T_map_base(), ekf.landmark_position(1)) + Eigen::Vector3d(1.5, 0.0, 0.0);
+  const FrameResult r = ekf.update(3 * kSecond, {base_measurement(1, z)});
+  ASSERT_EQ(r.outcomes.size(), 1u);
+  EXPECT_EQ(r.outcomes[0].status, MeasurementStatus::kGated);
+  EXPECT_GT(r.outcomes[0].mahalanobis2, EkfConfig{}.gate_chi2);
+  EXPECT_EQ(ekf.counters().gated, 1u);
+  before.expect_same(ekf);
+}
+
+TEST(EkfSlam, BadOdometryAndStampsThrowAndLeaveTheState) {
+  EkfSlam ekf = correlated_filter(EkfConfig{});
+  const Snapshot before(ekf);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  Eigen::Isometry3d u = Eigen::Isometry3d::Identity();
+  u.translation().x() = nan;
+  EXPECT_THROW(ekf.predict(u, 3 * kSecond), std::invalid_argument);
+  u.translation().x() = inf;
+  EXPECT_THROW(ekf.predict(u, 3 * kSecond), std::invalid_argument);
+  u = Eigen::Isometry3d::Identity();
+  u.linear() *= 2.0;
+  EXPECT_THROW(ekf.predict(u, 3 * kSecond), std::invalid_argument);
+  EXPECT_THROW(ekf.predict(Eigen::Isometry3d::Identity(), kSecond), std::invalid_argument);
+  const LandmarkMeasurement m = base_measurement(1, {1.3, 0.2, 0.3});
+  EXPECT_THROW(ekf.update(kSecond, {m}), std::invalid_argument);
+  EXPECT_THROW(ekf.add_landmarks(kSecond, {base_measurement(9, {1.0, 0.0, 0.0})}),
+               std::invalid_argument);
+  before.expect_same(ekf);
+  EXPECT_EQ(ekf.counters().predictions, 2u);
+}
+
+TEST(EkfSlam, BadMeasurementsAreRejectedCountedAndLeaveTheState) {
+  EkfSlam ekf = correlated_filter(EkfConfig{});
+  const Snapshot before(ekf);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<LandmarkMeasurement> bad(5, base_measurement(1, {1.3, 0.2, 0.3}));
+  bad[0].position.y() = nan;
+  bad[1].position.z() = std::numeric_limits<double>::infinity();
+  bad[2].covariance(1, 1) = nan;
+  bad[3].n_points = 0;
+  bad[4].covariance(0, 0) = -0.5;  // not positive semi-definite
+  const FrameResult r = ekf.update(3 * kSecond, bad);
+  for (const MeasurementOutcome& o : r.outcomes) EXPECT_EQ(o.status, MeasurementStatus::kInvalid);
+  EXPECT_EQ(ekf.counters().invalid, 5u);
+  const FrameResult unknown = ekf.update(3 * kSecond, {base_measurement(99, {1.0, 0.0, 0.0})});
+  EXPECT_EQ(unknown.outcomes.at(0).status, MeasurementStatus::kUnknownLandmark);
+  EXPECT_EQ(ekf.counters().unknown, 1u);
+  const FrameResult again = ekf.add_landmarks(3 * kSecond, {base_measurement(2, {1.0, 0.0, 0.0})});
+  EXPECT_EQ(again.outcomes.at(0).status, MeasurementStatus::kDuplicate);
+  bad[0].landmark_id = 50;
+  const FrameResult bad_new = ekf.add_landmarks(3 * kSecond, {bad[0]});
+  EXPECT_EQ(bad_new.outcomes.at(0).status, MeasurementStatus::kInvalid);
+  before.expect_same(ekf);
+  EXPECT_THROW(ekf.landmark_position(99), std::out_of_range);
+}
+
+TEST(EkfSlam, LongUnseenLandmarksLeaveAndReEnterByTheSameId) {
+  EkfConfig cfg;
+  cfg.eviction_age_s = 5.0;
+  EkfSlam ekf(cfg);
+  ekf.add_landmarks(0,
+                    {base_measurement(1, {2.0, 0.5, 0.3}), base_measurement(2, {3.0, -1.0, 0.6})});
+  FrameResult r;
+  for (int k = 1; k <= 5; ++k) {
+    ekf.predict(Eigen::Isometry3d::Identity(), k * kSecond);
+    r = ekf.update(k * kSecond, {base_measurement(2, {3.0, -1.0, 0.6})});
+    EXPECT_TRUE(r.evicted.empty()) << k;  // landmark 1 unseen for 5 s, not more
+  }
+  ekf.predict(Eigen::Isometry3d::Identity(), 5 * kSecond + 1);
+  r = ekf.update(5 * kSecond + 1, {base_measurement(2, {3.0, -1.0, 0.6})});
+  ASSERT_EQ(r.evicted, std::vector<std::uint64_t>{1});
+  EXPECT_FALSE(ekf.has_landmark(1));
+  EXPECT_EQ(ekf.state_dimension(), 3 + 3);
+  r = ekf.update(7 * kSecond, {base_measurement(1, {2.0, 0.5, 0.3})});
+  EXPECT_EQ(r.outcomes.at(0).status, MeasurementStatus::kReinserted);
+  EXPECT_TRUE(ekf.has_landmark(1));
+  EXPECT_EQ(ekf.counters().evicted, 1u);
+  EXPECT_EQ(ekf.counters().reinserted, 1u);
+}
+
+// The 3 x 3 block of P between landmarks a and b, the landmarks ordered as `ids`.
+Eigen::Matrix3d block_of(const Eigen::MatrixXd& P, const std::vector<std::uint64_t>& ids,
+                         std::uint64_t a, std::uint64_t b) {
+  const auto slot = [&](std::uint64_t id) {
+    return 3 + 3 * static_cast<Eigen::Index>(std::find(ids.begin(), ids.end(), id) - ids.begin());
+  };
+  return P.block<3, 3>(slot(a), slot(b));
+}
+
+LandmarkMeasurement predicted(const EkfSlam& ekf, std::uint64_t id) {
+  return base_measurement(id, ekf::observe(ekf.T_map_base(), ekf.landmark_position(id)));
+}
+
+// At the cap the least recently seen landmark leaves; the rest of the joint covariance is kept
+// exactly (the last slot moves into the freed one).
+TEST(EkfSlam, CapEvictsTheLeastRecentlySeenAndKeepsTheRest) {
+  EkfConfig cfg;
+  cfg.max_active_landmarks = 4;
+  EkfSlam ekf(cfg);
+  for (std::uint64_t id = 1; id <= 4; ++id) {
+    const StampNs t = static_cast<StampNs>(id) * kSecond;
+    ekf.predict(ekf::planar_pose(0.3, 0.05, 0.1), t);
+    ekf.add_landmarks(t, {base_measurement(id, {2.0, 0.3 * static_cast<double>(id), 0.3})});
+  }
+  const Snapshot before(ekf);
+  const FrameResult r = ekf.add_landmarks(5 * kSecond, {base_measurement(5, {2.0, 0.0, 0.5})});
+  EXPECT_EQ(r.outcomes.at(0).status, MeasurementStatus::kAdded);
+  ASSERT_EQ(r.evicted, std::vector<std::uint64_t>{1});
+  EXPECT_EQ(ekf.landmark_ids(), (std::vector<std::uint64_t>{4, 2, 3, 5}));
+  const Eigen::MatrixXd P = ekf.covariance();
+  for (std::uint64_t a : {2u, 3u, 4u}) {
+    for (std::uint64_t b : {2u, 3u, 4u}) {
+      EXPECT_EQ(block_of(P, ekf.landmark_ids(), a, b), block_of(before.P, before.ids, a, b));
+    }
+    EXPECT_EQ(ekf.landmark_position(a), before.positions[a - 1]);
+  }
+  EXPECT_EQ(ekf.pose_covariance(), before.P.topLeftCorner(3, 3));
+  // Every landmark seen at this stamp: no room for another one.
+  ekf.update(5 * kSecond, {predicted(ekf, 2), predicted(ekf, 3), predicted(ekf, 4)});
+  const FrameResult none = ekf.add_landmarks(5 * kSecond, {base_measurement(6, {1.0, 0.0, 0.2})});
+  EXPECT_EQ(none.outcomes.at(0).status, MeasurementStatus::kStateFull);
+  EXPECT_EQ(ekf.counters().state_full, 1u);
+  EXPECT_FALSE(ekf.has_landmark(6));
+}
+
+}  // namespace
+}  // namespace signature_slam
