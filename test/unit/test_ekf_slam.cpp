@@ -9,6 +9,7 @@
 
 #include "signature_slam/ekf.hpp"
 #include "signature_slam/ekf_models.hpp"
+#include "signature_slam/yaml_params.hpp"
 
 namespace signature_slam {
 namespace {
@@ -86,6 +87,27 @@ TEST(EkfSlam, ConfigIsValidatedAtConstruction) {
   Eigen::Isometry3d skewed = Eigen::Isometry3d::Identity();
   skewed.linear()(0, 1) = 0.5;
   EXPECT_THROW(EkfSlam(EkfConfig{}, skewed), std::invalid_argument);
+}
+
+// config/default.yaml lists every field of the section with the struct's default.
+TEST(EkfSlam, DefaultYamlMatchesTheDefaults) {
+  const std::string source = __FILE__;
+  const std::string root = source.substr(0, source.rfind("/test/unit/"));
+  const auto yaml = YamlParamSource::from_file(root + "/config/default.yaml");
+  EXPECT_EQ(yaml.keys(EkfConfig::kSection), field_names(EkfConfig{}));
+  EkfConfig changed;
+  changed.pose_model = "6dof";
+  changed.gate_chi2 = 1.0;
+  changed.max_active_landmarks = 3;
+  load_config(yaml, changed);
+  const EkfConfig d;
+  EXPECT_EQ(changed.pose_model, d.pose_model);
+  EXPECT_EQ(changed.gate_chi2, d.gate_chi2);
+  EXPECT_EQ(changed.max_active_landmarks, d.max_active_landmarks);
+  EXPECT_EQ(changed.meas_depth_coeff, d.meas_depth_coeff);
+  EXPECT_EQ(changed.odom_rot_per_m, d.odom_rot_per_m);
+  EkfConfig cfg;
+  EXPECT_THROW(load_config(YamlParamSource::from_string("ekf: {meas_floor: 0}"), cfg), ConfigError);
 }
 
 // With no pose uncertainty a landmark's covariance is the measurement noise R, and a second,
