@@ -143,7 +143,7 @@ LoopPath build_path(const SimulatorConfig& c, const Scene& rooms) {
     require(ra >= 0, std::string(SimulatorConfig::kSection) + "/" + field,
             "the loop leaves the rooms near (" + std::to_string(p.x()) + ", " +
                 std::to_string(p.y()) + ")");
-    bool through_door = ra == rb;
+    bool through_door = ra == rb || rb < 0;  // leaving is reported at the next sample
     for (const auto& door : rooms.doors())
       through_door = through_door || door.exteriorDistance(0.5 * (p + q)) <= (q - p).norm();
     require(through_door, std::string(SimulatorConfig::kSection) + "/" + field,
