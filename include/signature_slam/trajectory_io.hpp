@@ -29,7 +29,8 @@ class TrajectoryFormatError : public std::runtime_error {
 /// Parses TUM text. Stamps are read exactly (decimal seconds to integer nanoseconds, digits
 /// beyond 1 ns refused); quaternions within 1e-2 of unit norm are normalised, others refused.
 /// Throws TrajectoryFormatError naming `origin` and the line for a wrong field count, a
-/// non-number, a non-finite value, a bad quaternion or a stamp not after the previous one.
+/// non-number, a non-finite value, a bad quaternion or a stamp before the previous one (equal
+/// stamps are accepted: the TUM ground-truth files round stamps to 0.1 ms and repeat some).
 Trajectory read_tum(std::istream& in, const std::string& origin);
 /// Reads a TUM file; a file that cannot be opened is a TrajectoryFormatError naming it.
 Trajectory read_tum(const std::string& path);

@@ -91,9 +91,9 @@ Trajectory read_tum(std::istream& in, const std::string& origin) {
     const auto first = text.find_first_not_of(" \t\r");
     if (first == std::string::npos || text[first] == '#') continue;
     StampedPose pose = parse_line(text, origin, line);
-    if (!out.empty() && pose.stamp_ns <= out.back().stamp_ns)
+    if (!out.empty() && pose.stamp_ns < out.back().stamp_ns)
       fail(origin, line,
-           "time stamp " + format_stamp(pose.stamp_ns) + " is not after the previous one");
+           "time stamp " + format_stamp(pose.stamp_ns) + " is before the previous one");
     out.push_back(pose);
   }
   return out;
