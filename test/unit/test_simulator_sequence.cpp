@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <type_traits>
 
 #include "signature_slam/simulator.hpp"
 #include "signature_slam/yaml_params.hpp"
@@ -326,6 +327,39 @@ TEST(SimulatorSequence, BadConfigurationsNameTheField) {
 TEST(SimulatorSequence, TooManyObjectsIsAClearError) {
   const std::string message = error_of("simulator: {boxes: 200, width: 4, height: 3}");
   EXPECT_NE(message.find("cannot place a box"), std::string::npos) << message;
+}
+
+// Compares two configs field by field through visit(): pairs the values by position.
+struct FieldValues {
+  std::vector<std::string> text;
+  template <class T>
+  void operator()(const char* name, const T& value) {
+    std::ostringstream out;
+    out.precision(17);
+    if constexpr (std::is_same_v<T, std::vector<double>>) {
+      for (const double v : value) out << v << ' ';
+    } else if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
+      out << value.transpose();
+    } else {
+      out << value;
+    }
+    text.push_back(std::string(name) + "=" + out.str());
+  }
+};
+
+TEST(SimulatorSequence, DefaultYamlDocumentsEveryFieldWithItsDefault) {
+  // config/default.yaml (two levels above this file) lists every field of the struct, and
+  // loading it changes nothing.
+  const std::string file = __FILE__;
+  const std::string yaml = file.substr(0, file.rfind("/test/unit/")) + "/config/default.yaml";
+  const YamlParamSource source = YamlParamSource::from_file(yaml);
+  SimulatorConfig loaded, defaults;
+  EXPECT_EQ(source.keys(SimulatorConfig::kSection), field_names(defaults));
+  load_config(source, loaded);
+  FieldValues a, b;
+  loaded.visit(a);
+  defaults.visit(b);
+  EXPECT_EQ(a.text, b.text);
 }
 
 }  // namespace
