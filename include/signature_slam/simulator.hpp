@@ -157,7 +157,12 @@ class Scene {
   int room_of(const Eigen::Vector3d& p) const;
   /// Where a ray from inside a room leaves it through a wall, the floor or the ceiling (passing
   /// through doors into the next room). No hit (t = infinity) from outside every room.
-  Hit cast_structure(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) const;
+  Hit cast_structure(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) const {
+    return cast_structure(origin, dir, room_of(origin));
+  }
+  /// The same with the origin's room already known (`room` = room_of(origin)): many rays of one
+  /// camera share it.
+  Hit cast_structure(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, int room) const;
   /// The nearest hit among the structure and every object.
   Hit cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) const;
 
@@ -188,7 +193,9 @@ class DepthCamera {
   const Intrinsics& intrinsics() const { return k_; }
   /// The cloud seen from `T_map_camera` (optical frame), in the camera frame: NaN where there is
   /// no hit or the depth is outside [min_range, max_range]; rgb and labels (object id, 0 for the
-  /// structure and invalid points) for every pixel. Noise draws come from `rng` in pixel order.
+  /// structure and invalid points) for every pixel. One seed per row is drawn from `rng`; each
+  /// row's noise comes from its own generator, so rows render in parallel (OpenMP) and the
+  /// result does not depend on the number of threads.
   RawCloud render(const Scene& scene, const Eigen::Isometry3d& T_map_camera, Rng& rng) const;
 
  private:

@@ -14,33 +14,92 @@ struct PixelRect {
   int u0 = 0, u1 = -1, v0 = 0, v1 = -1;  // inclusive
 };
 
-// Conservative image rectangle of a sphere (centre c in the camera frame, radius r): every point
-// of it has x/z within [min, max] of the ratios at the extremes of x and z (z > 0 throughout).
-PixelRect project_bound(const Eigen::Vector3d& c, double r, const Intrinsics& k) {
-  PixelRect rect;
-  if (c.z() + r <= 0.0) return rect;
-  if (c.z() - r <= 1e-3) return PixelRect{0, k.width - 1, 0, k.height - 1};
-  const double zs[2] = {c.z() - r, c.z() + r};
+constexpr double kNearPlane = 1e-3;  // m, objects are clipped to depth >= this
+
+// Image rectangle covering the camera-frame points `pts`, all in front of the camera.
+PixelRect project_points(const std::vector<Eigen::Vector3d>& pts, const Intrinsics& k) {
   double lo[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   double hi[2] = {-lo[0], -lo[1]};
-  for (int a = 0; a < 2; ++a)
-    for (const double z : zs)
-      for (const double x : {c[a] - r, c[a] + r}) {
-        lo[a] = std::min(lo[a], x / z);
-        hi[a] = std::max(hi[a], x / z);
-      }
-  const auto clampi = [](double x, int n) {
+  for (const auto& p : pts)
+    for (int a = 0; a < 2; ++a) {
+      lo[a] = std::min(lo[a], p[a] / p.z());
+      hi[a] = std::max(hi[a], p[a] / p.z());
+    }
+  const auto pixel = [](double x, int n) {
     return static_cast<int>(std::clamp(x, -1.0, static_cast<double>(n)));
   };
-  rect.u0 = std::max(0, clampi(std::floor(k.cx + k.fx * lo[0]), k.width));
-  rect.u1 = std::min(k.width - 1, clampi(std::ceil(k.cx + k.fx * hi[0]), k.width));
-  rect.v0 = std::max(0, clampi(std::floor(k.cy + k.fy * lo[1]), k.height));
-  rect.v1 = std::min(k.height - 1, clampi(std::ceil(k.cy + k.fy * hi[1]), k.height));
+  PixelRect rect;
+  if (pts.empty()) return rect;
+  rect.u0 = std::max(0, pixel(std::floor(k.cx + k.fx * lo[0]), k.width));
+  rect.u1 = std::min(k.width - 1, pixel(std::ceil(k.cx + k.fx * hi[0]), k.width));
+  rect.v0 = std::max(0, pixel(std::floor(k.cy + k.fy * lo[1]), k.height));
+  rect.v1 = std::min(k.height - 1, pixel(std::ceil(k.cy + k.fy * hi[1]), k.height));
   return rect;
 }
 
+// A conservative image rectangle of the object (camera pose T_camera_map). The object lies in a
+// box (its bounding box; for a sphere, centre +/- r along the camera axes); the part of that box
+// in front of the near plane is the convex hull of its corners there and of its edges' crossings
+// of the plane, and a convex set projects inside the hull of its vertices' projections.
+PixelRect project_bound(const SceneObject& obj, const Eigen::Isometry3d& T_camera_map,
+                        const Intrinsics& k) {
+  std::array<Eigen::Vector3d, 8> corners;
+  const bool sphere = obj.kind == ShapeKind::kSphere;
+  const Eigen::Vector3d c = T_camera_map * obj.centre;
+  for (int j = 0; j < 8; ++j) {
+    const Eigen::Vector3d sign((j & 1) ? 1.0 : -1.0, (j & 2) ? 1.0 : -1.0, (j & 4) ? 1.0 : -1.0);
+    corners[static_cast<std::size_t>(j)] =
+        sphere ? Eigen::Vector3d(c + obj.half_extents.x() * sign)
+               : T_camera_map * Eigen::Vector3d(obj.centre + obj.half_extents.cwiseProduct(sign));
+  }
+  std::vector<Eigen::Vector3d> hull;
+  for (std::size_t j = 0; j < 8; ++j) {
+    const Eigen::Vector3d& a = corners[j];
+    if (a.z() >= kNearPlane) hull.push_back(a);
+    for (const std::size_t bit : {1u, 2u, 4u}) {
+      if ((j & bit) != 0) continue;
+      const Eigen::Vector3d& b = corners[j | bit];
+      if ((a.z() < kNearPlane) != (b.z() < kNearPlane))
+        hull.push_back(a + (kNearPlane - a.z()) / (b.z() - a.z()) * (b - a));
+    }
+  }
+  return project_points(hull, k);
+}
+
+// Standard normal draws by Marsaglia's polar method, a pair per accepted point of the unit disc
+// (each candidate from one 64-bit draw of the generator, its 32-bit halves as coordinates).
+// Four draws per pixel make this the hot loop; it avoids the trigonometry of Box-Muller and the
+// overhead of std::normal_distribution.
+class UnitNormal {
+ public:
+  double operator()(Rng& rng) {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    double x = 0.0, y = 0.0, s = 0.0;
+    do {
+      const std::uint64_t bits = rng();
+      x = static_cast<double>(bits >> 32) * 0x1p-31 - 1.0;
+      y = static_cast<double>(bits & 0xffffffffu) * 0x1p-31 - 1.0;
+      s = x * x + y * y;
+    } while (s >= 1.0 || s == 0.0);
+    const double m = std::sqrt(-2.0 * std::log(s) / s);
+    spare_ = y * m;
+    has_spare_ = true;
+    return x * m;
+  }
+
+ private:
+  double spare_ = 0.0;
+  bool has_spare_ = false;
+};
+
+// round(c + noise) clamped to [0, 255]; the offset keeps the truncated value positive, so the
+// cast rounds half up without a call to floor.
 std::uint8_t noisy_channel(std::uint8_t c, double noise) {
-  return static_cast<std::uint8_t>(std::clamp(std::lround(c + noise), 0L, 255L));
+  const double shifted = std::clamp(c + noise + 0.5, 0.0, 255.5) + 256.0;
+  return static_cast<std::uint8_t>(static_cast<int>(shifted) - 256);
 }
 
 }  // namespace
@@ -76,11 +135,9 @@ void DepthCamera::cast_objects(const Scene& scene, const Eigen::Isometry3d& T_ma
   const Eigen::Vector3d o = T_map_camera.translation();
   const Eigen::Isometry3d T_camera_map = T_map_camera.inverse();
   for (const auto& obj : scene.objects()) {
-    const Eigen::Vector3d c = T_camera_map * obj.centre;
-    const double r = obj.half_extents.norm();
     // Nothing of an object wholly beyond max_range can be valid, nor anything it hides.
-    if (c.z() - r > max_range_) continue;
-    const PixelRect rect = project_bound(c, r, k_);
+    if ((T_camera_map * obj.centre).z() - obj.half_extents.norm() > max_range_) continue;
+    const PixelRect rect = project_bound(obj, T_camera_map, k_);
     for (int v = rect.v0; v <= rect.v1; ++v)
       for (int u = rect.u0; u <= rect.u1; ++u) {
         const std::size_t i = static_cast<std::size_t>(v) * k_.width + u;
@@ -90,12 +147,19 @@ void DepthCamera::cast_objects(const Scene& scene, const Eigen::Isometry3d& T_ma
   }
 }
 
+// Rows are independent: each has its own generator, seeded from `rng` in row order, so the
+// output is the same whatever the number of threads.
 RawCloud DepthCamera::render(const Scene& scene, const Eigen::Isometry3d& T_map_camera,
                              Rng& rng) const {
   const Eigen::Matrix3d R = T_map_camera.linear();
   const Eigen::Vector3d o = T_map_camera.translation();
+  const auto width = static_cast<std::size_t>(k_.width);
+  const int room = scene.room_of(o);
   std::vector<Hit> hits(rays_.size());
-  for (std::size_t i = 0; i < rays_.size(); ++i) hits[i] = scene.cast_structure(o, R * rays_[i]);
+#pragma omp parallel for schedule(static)
+  for (int v = 0; v < k_.height; ++v)
+    for (std::size_t i = v * width; i < (v + 1) * width; ++i)
+      hits[i] = scene.cast_structure(o, R * rays_[i], room);
   cast_objects(scene, T_map_camera, hits);
 
   RawCloud cloud;
@@ -105,16 +169,22 @@ RawCloud DepthCamera::render(const Scene& scene, const Eigen::Isometry3d& T_map_
   cloud.xyz.assign(3 * rays_.size(), kNaN);
   cloud.rgb.assign(3 * rays_.size(), 0);
   cloud.labels.assign(rays_.size(), 0);
-  std::normal_distribution<double> unit(0.0, 1.0);
-  for (std::size_t i = 0; i < rays_.size(); ++i) {
-    // Rays have z = 1 in the camera frame, so the ray parameter is the depth z.
-    const double z = hits[i].t;
-    if (!(z >= min_range_ && z <= max_range_)) continue;
-    const double z_noisy = z + depth_noise_ * z * z * unit(rng);
-    for (int a = 0; a < 3; ++a) cloud.xyz[3 * i + a] = static_cast<float>(z_noisy * rays_[i][a]);
-    for (int a = 0; a < 3; ++a)
-      cloud.rgb[3 * i + a] = noisy_channel(hits[i].colour[a], colour_noise_ * unit(rng));
-    cloud.labels[i] = hits[i].label;
+  std::vector<Rng::result_type> seeds(static_cast<std::size_t>(k_.height));
+  for (auto& seed : seeds) seed = rng();
+#pragma omp parallel for schedule(static)
+  for (int v = 0; v < k_.height; ++v) {
+    Rng row_rng(seeds[static_cast<std::size_t>(v)]);
+    UnitNormal unit;
+    for (std::size_t i = v * width; i < (v + 1) * width; ++i) {
+      // Rays have z = 1 in the camera frame, so the ray parameter is the depth z.
+      const double z = hits[i].t;
+      if (!(z >= min_range_ && z <= max_range_)) continue;
+      const double z_noisy = z + depth_noise_ * z * z * unit(row_rng);
+      for (int a = 0; a < 3; ++a) cloud.xyz[3 * i + a] = static_cast<float>(z_noisy * rays_[i][a]);
+      for (int a = 0; a < 3; ++a)
+        cloud.rgb[3 * i + a] = noisy_channel(hits[i].colour[a], colour_noise_ * unit(row_rng));
+      cloud.labels[i] = hits[i].label;
+    }
   }
   return cloud;
 }

@@ -110,9 +110,9 @@ int Scene::room_of(const Eigen::Vector3d& p) const {
 
 // From inside room r the ray leaves through the nearest far-side face; if that point lies in a
 // door, it goes on in the room beyond (the exit of that room is again its nearest far face).
-Hit Scene::cast_structure(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) const {
+Hit Scene::cast_structure(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                          int room) const {
   Hit hit;
-  int room = room_of(origin);
   for (std::size_t pass = 0; room >= 0 && pass <= rooms_.size(); ++pass) {
     const Eigen::AlignedBox3d& box = rooms_[static_cast<std::size_t>(room)];
     double t_exit = kInf;
