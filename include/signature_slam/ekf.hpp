@@ -105,7 +105,7 @@ struct MeasurementOutcome {
   double mahalanobis2 = 0.0;  // dimensionless, innovation nu^T S^-1 nu (updates only)
 };
 
-struct FrameResult {
+struct EkfFrameResult {
   std::vector<MeasurementOutcome> outcomes;  // one per measurement, in input order
   std::vector<std::uint64_t> evicted;        // landmarks that left the state in this call
 };
@@ -140,11 +140,11 @@ class EkfSlam {
   /// evicted re-enters the state; an id never seen is rejected. Landmarks unseen for
   /// ekf/eviction_age_s leave the state afterwards. Throws std::invalid_argument, state
   /// unchanged, for a stamp before the last one.
-  FrameResult update(StampNs stamp, const std::vector<LandmarkMeasurement>& matched);
+  EkfFrameResult update(StampNs stamp, const std::vector<LandmarkMeasurement>& matched);
 
   /// New landmarks enter the state through the inverse measurement model. When the state is
   /// full the least recently seen landmark not seen at `stamp` is evicted to make room.
-  FrameResult add_landmarks(StampNs stamp, const std::vector<LandmarkMeasurement>& fresh);
+  EkfFrameResult add_landmarks(StampNs stamp, const std::vector<LandmarkMeasurement>& fresh);
 
   PoseModel pose_model() const { return model_; }
   const Eigen::Isometry3d& T_map_base() const { return T_map_base_; }
@@ -170,10 +170,10 @@ class EkfSlam {
   void check_stamp(StampNs stamp, const char* what) const;
   MeasurementOutcome update_one(const LandmarkMeasurement& m, StampNs stamp);
   MeasurementOutcome insert(const LandmarkMeasurement& m, StampNs stamp, MeasurementStatus ok,
-                            FrameResult& result);
+                            EkfFrameResult& result);
   void insert_prepared(std::uint64_t id, const Prepared& p, StampNs stamp);
-  void evict_slot(std::size_t slot, FrameResult& result);
-  void evict_stale(StampNs stamp, FrameResult& result);
+  void evict_slot(std::size_t slot, EkfFrameResult& result);
+  void evict_stale(StampNs stamp, EkfFrameResult& result);
   void reserve(Eigen::Index dim);
   Eigen::MatrixXd sym_cols(Eigen::Index c0, Eigen::Index w) const;
   void set_sym_cols(Eigen::Index c0, const Eigen::MatrixXd& cols);

@@ -40,9 +40,9 @@ std::optional<EkfSlam::Prepared> EkfSlam::prepare(const LandmarkMeasurement& m) 
   return p;
 }
 
-FrameResult EkfSlam::update(StampNs stamp, const std::vector<LandmarkMeasurement>& matched) {
+EkfFrameResult EkfSlam::update(StampNs stamp, const std::vector<LandmarkMeasurement>& matched) {
   check_stamp(stamp, "update");
-  FrameResult result;
+  EkfFrameResult result;
   for (const LandmarkMeasurement& m : matched) {
     MeasurementOutcome outcome{m.landmark_id, MeasurementStatus::kUnknownLandmark, 0.0};
     if (slots_.count(m.landmark_id) > 0) {
@@ -58,9 +58,10 @@ FrameResult EkfSlam::update(StampNs stamp, const std::vector<LandmarkMeasurement
   return result;
 }
 
-FrameResult EkfSlam::add_landmarks(StampNs stamp, const std::vector<LandmarkMeasurement>& fresh) {
+EkfFrameResult EkfSlam::add_landmarks(StampNs stamp,
+                                      const std::vector<LandmarkMeasurement>& fresh) {
   check_stamp(stamp, "add_landmarks");
-  FrameResult result;
+  EkfFrameResult result;
   for (const LandmarkMeasurement& m : fresh) {
     MeasurementOutcome outcome{m.landmark_id, MeasurementStatus::kDuplicate, 0.0};
     if (slots_.count(m.landmark_id) == 0) {
@@ -118,7 +119,7 @@ MeasurementOutcome EkfSlam::update_one(const LandmarkMeasurement& m, StampNs sta
 }
 
 MeasurementOutcome EkfSlam::insert(const LandmarkMeasurement& m, StampNs stamp,
-                                   MeasurementStatus ok, FrameResult& result) {
+                                   MeasurementStatus ok, EkfFrameResult& result) {
   MeasurementOutcome outcome{m.landmark_id, MeasurementStatus::kInvalid, 0.0};
   const std::optional<Prepared> prep = prepare(m);
   if (!prep) return outcome;
@@ -159,7 +160,7 @@ void EkfSlam::insert_prepared(std::uint64_t id, const Prepared& prep, StampNs st
   evicted_ids_.erase(id);
 }
 
-void EkfSlam::evict_slot(std::size_t slot, FrameResult& result) {
+void EkfSlam::evict_slot(std::size_t slot, EkfFrameResult& result) {
   const std::size_t last = slot_ids_.size() - 1;
   const std::uint64_t id = slot_ids_[slot];
   if (slot != last) {
@@ -187,7 +188,7 @@ void EkfSlam::evict_slot(std::size_t slot, FrameResult& result) {
   ++counters_.evicted;
 }
 
-void EkfSlam::evict_stale(StampNs stamp, FrameResult& result) {
+void EkfSlam::evict_stale(StampNs stamp, EkfFrameResult& result) {
   const double age_ns = config_.eviction_age_s * 1e9;
   for (std::size_t i = slot_ids_.size(); i-- > 0;) {
     if (static_cast<double>(stamp - last_seen_[i]) > age_ns) evict_slot(i, result);

@@ -123,7 +123,7 @@ TEST(EkfSlam, TwoMeasurementsFuseInClosedForm) {
   EXPECT_TRUE(ekf.landmark_covariance(7).isApprox(R, 1e-12));
   // depth = z of the base-frame point: T_base_camera is the identity here; b's depth is 0.32.
   const Eigen::Matrix3d Rb = ekf::measurement_noise(cfg, b.covariance, b.n_points, 0.32);
-  const FrameResult r = ekf.update(0, {b});
+  const EkfFrameResult r = ekf.update(0, {b});
   ASSERT_EQ(r.outcomes.at(0).status, MeasurementStatus::kAccepted);
   const Eigen::Matrix3d fused = (R.inverse() + Rb.inverse()).inverse();
   EXPECT_TRUE(ekf.landmark_covariance(7).isApprox(fused, 1e-10));
@@ -207,7 +207,7 @@ TEST(EkfSlam, GatingRejectsAnInconsistentAssociation) {
   // Landmark 1 predicted near (1.3, 0.2, 0.3) in the base frame; 1.5 m away is beyond the gate.
   const Eigen::Vector3d z =
       ekf::observe(ekf.T_map_base(), ekf.landmark_position(1)) + Eigen::Vector3d(1.5, 0.0, 0.0);
-  const FrameResult r = ekf.update(3 * kSecond, {base_measurement(1, z)});
+  const EkfFrameResult r = ekf.update(3 * kSecond, {base_measurement(1, z)});
   ASSERT_EQ(r.outcomes.size(), 1u);
   EXPECT_EQ(r.outcomes[0].status, MeasurementStatus::kGated);
   EXPECT_GT(r.outcomes[0].mahalanobis2, EkfConfig{}.gate_chi2);
@@ -247,16 +247,17 @@ TEST(EkfSlam, BadMeasurementsAreRejectedCountedAndLeaveTheState) {
   bad[2].covariance(1, 1) = nan;
   bad[3].n_points = 0;
   bad[4].covariance(0, 0) = -0.5;  // not positive semi-definite
-  const FrameResult r = ekf.update(3 * kSecond, bad);
+  const EkfFrameResult r = ekf.update(3 * kSecond, bad);
   for (const MeasurementOutcome& o : r.outcomes) EXPECT_EQ(o.status, MeasurementStatus::kInvalid);
   EXPECT_EQ(ekf.counters().invalid, 5u);
-  const FrameResult unknown = ekf.update(3 * kSecond, {base_measurement(99, {1.0, 0.0, 0.0})});
+  const EkfFrameResult unknown = ekf.update(3 * kSecond, {base_measurement(99, {1.0, 0.0, 0.0})});
   EXPECT_EQ(unknown.outcomes.at(0).status, MeasurementStatus::kUnknownLandmark);
   EXPECT_EQ(ekf.counters().unknown, 1u);
-  const FrameResult again = ekf.add_landmarks(3 * kSecond, {base_measurement(2, {1.0, 0.0, 0.0})});
+  const EkfFrameResult again =
+      ekf.add_landmarks(3 * kSecond, {base_measurement(2, {1.0, 0.0, 0.0})});
   EXPECT_EQ(again.outcomes.at(0).status, MeasurementStatus::kDuplicate);
   bad[0].landmark_id = 50;
-  const FrameResult bad_new = ekf.add_landmarks(3 * kSecond, {bad[0]});
+  const EkfFrameResult bad_new = ekf.add_landmarks(3 * kSecond, {bad[0]});
   EXPECT_EQ(bad_new.outcomes.at(0).status, MeasurementStatus::kInvalid);
   before.expect_same(ekf);
   EXPECT_THROW(ekf.landmark_position(99), std::out_of_range);
@@ -268,7 +269,7 @@ TEST(EkfSlam, LongUnseenLandmarksLeaveAndReEnterByTheSameId) {
   EkfSlam ekf(cfg);
   ekf.add_landmarks(0,
                     {base_measurement(1, {2.0, 0.5, 0.3}), base_measurement(2, {3.0, -1.0, 0.6})});
-  FrameResult r;
+  EkfFrameResult r;
   for (int k = 1; k <= 5; ++k) {
     ekf.predict(Eigen::Isometry3d::Identity(), k * kSecond);
     r = ekf.update(k * kSecond, {base_measurement(2, {3.0, -1.0, 0.6})});
@@ -311,7 +312,7 @@ TEST(EkfSlam, CapEvictsTheLeastRecentlySeenAndKeepsTheRest) {
     ekf.add_landmarks(t, {base_measurement(id, {2.0, 0.3 * static_cast<double>(id), 0.3})});
   }
   const Snapshot before(ekf);
-  const FrameResult r = ekf.add_landmarks(5 * kSecond, {base_measurement(5, {2.0, 0.0, 0.5})});
+  const EkfFrameResult r = ekf.add_landmarks(5 * kSecond, {base_measurement(5, {2.0, 0.0, 0.5})});
   EXPECT_EQ(r.outcomes.at(0).status, MeasurementStatus::kAdded);
   ASSERT_EQ(r.evicted, std::vector<std::uint64_t>{1});
   EXPECT_EQ(ekf.landmark_ids(), (std::vector<std::uint64_t>{4, 2, 3, 5}));
@@ -325,7 +326,8 @@ TEST(EkfSlam, CapEvictsTheLeastRecentlySeenAndKeepsTheRest) {
   EXPECT_EQ(ekf.pose_covariance(), before.P.topLeftCorner(3, 3));
   // Every landmark seen at this stamp: no room for another one.
   ekf.update(5 * kSecond, {predicted(ekf, 2), predicted(ekf, 3), predicted(ekf, 4)});
-  const FrameResult none = ekf.add_landmarks(5 * kSecond, {base_measurement(6, {1.0, 0.0, 0.2})});
+  const EkfFrameResult none =
+      ekf.add_landmarks(5 * kSecond, {base_measurement(6, {1.0, 0.0, 0.2})});
   EXPECT_EQ(none.outcomes.at(0).status, MeasurementStatus::kStateFull);
   EXPECT_EQ(ekf.counters().state_full, 1u);
   EXPECT_FALSE(ekf.has_landmark(6));

@@ -1,0 +1,127 @@
+#include "signature_slam/pipeline.hpp"
+
+#include "signature_slam/stopwatch.hpp"
+
+namespace signature_slam {
+namespace {
+
+// Without odometry the base is predicted to stay put, with a per-frame noise large enough to
+// cover the motion between frames.
+EkfConfig motion_model(const PipelineConfig& config) {
+  EkfConfig ekf = config.ekf;
+  if (!config.pipeline.use_odometry) {
+    ekf.odom_trans_floor = config.pipeline.no_odometry_trans;
+    ekf.odom_rot_floor = config.pipeline.no_odometry_rot;
+  }
+  return ekf;
+}
+
+// The cluster as the EKF's measurement: its mean and spread in the camera frame.
+LandmarkMeasurement measurement(const ClusterSummary& cluster, std::uint64_t landmark_id,
+                                const Eigen::Isometry3d& T_map_camera) {
+  const Eigen::Matrix3d R_camera_map = T_map_camera.linear().transpose();
+  LandmarkMeasurement m;
+  m.landmark_id = landmark_id;
+  m.position = T_map_camera.inverse() * cluster.mu;
+  m.covariance = R_camera_map * cluster.sigma * R_camera_map.transpose();
+  m.n_points = cluster.n_points;
+  m.frame = MeasurementFrame::kCamera;
+  return m;
+}
+
+}  // namespace
+
+Pipeline::Pipeline(const PipelineConfig& config, const Eigen::Isometry3d& T_base_camera,
+                   MapStore map)
+    : config_((config.validate(), config)),
+      rng_(static_cast<Rng::result_type>(config.pipeline.seed)),
+      features_(config.features),
+      sampler_(config.sampler),
+      map_(std::move(map)),
+      decision_(config.decision, map_),
+      ekf_(motion_model(config), T_base_camera) {}
+
+FrameReport Pipeline::process(const RawCloud& cloud, const Eigen::Isometry3d& T_odom_base) {
+  const Stopwatch total;
+  FrameReport report;
+  report.stamp_ns = cloud.stamp_ns;
+
+  Stopwatch watch;
+  predict(T_odom_base, cloud.stamp_ns);  // motion model from the odometry increment
+  report.ms.ekf = watch.ms();
+  const Eigen::Isometry3d T_map_camera = ekf_.T_map_base() * ekf_.T_base_camera();
+
+  watch = Stopwatch();
+  report.features = features_.extract(cloud, T_map_camera);  // Algorithm 2, lines 2-3
+  report.ms.features = watch.ms();
+
+  watch = Stopwatch();
+  FrameResult clustering = sampler_.step(report.features.obs, rng_);  // line 4
+  report.clusters = std::move(clustering.clusters);
+  report.sampler = std::move(clustering.diag);
+  report.ms.sampling = watch.ms();
+
+  watch = Stopwatch();
+  report.decisions = decision_.process(mappable(report), cloud.stamp_ns);  // lines 5-12
+  report.ms.decision = watch.ms();
+
+  watch = Stopwatch();
+  correct(report, T_map_camera);  // the matched and new landmarks update the EKF
+  report.ms.ekf += watch.ms();
+
+  report.T_map_base = ekf_.T_map_base();
+  ++frames_;
+  report.ms.total = total.ms();
+  return report;
+}
+
+void Pipeline::predict(const Eigen::Isometry3d& T_odom_base, StampNs stamp) {
+  const Eigen::Isometry3d odometry =
+      config_.pipeline.use_odometry ? T_odom_base : Eigen::Isometry3d::Identity();
+  const Eigen::Isometry3d T_prev_curr =
+      frames_ == 0 ? Eigen::Isometry3d::Identity() : T_odom_base_.inverse() * odometry;
+  ekf_.predict(T_prev_curr, stamp);
+  T_odom_base_ = odometry;
+}
+
+std::vector<ClusterSummary> Pipeline::mappable(FrameReport& report) const {
+  std::vector<ClusterSummary> out;
+  const auto min_points = static_cast<std::size_t>(config_.pipeline.min_landmark_points);
+  for (std::size_t i = 0; i < report.clusters.size(); ++i) {
+    if (report.clusters[i].n_points < min_points) continue;
+    report.mapped.push_back(i);
+    out.push_back(report.clusters[i]);
+  }
+  return out;
+}
+
+void Pipeline::correct(FrameReport& report, const Eigen::Isometry3d& T_map_camera) {
+  // A matched landmark the filter holds is an update; a new one, or one the filter never held
+  // (a landmark of an earlier session, or evicted), enters through the inverse model.
+  std::vector<LandmarkMeasurement> batch[2];
+  std::vector<std::size_t> index[2];
+  for (std::size_t i = 0; i < report.decisions.size(); ++i) {
+    const ClusterDecision& decision = report.decisions[i];
+    const int add = (decision.is_new || !ekf_.has_landmark(decision.landmark_id)) ? 1 : 0;
+    batch[add].push_back(
+        measurement(report.clusters[report.mapped[i]], decision.landmark_id, T_map_camera));
+    index[add].push_back(i);
+  }
+  const EkfFrameResult results[2] = {ekf_.update(report.stamp_ns, batch[0]),
+                                     ekf_.add_landmarks(report.stamp_ns, batch[1])};
+  report.outcomes.resize(report.decisions.size());
+  for (int add = 0; add < 2; ++add) {
+    for (std::size_t k = 0; k < index[add].size(); ++k) {
+      report.outcomes[index[add][k]] = results[add].outcomes[k];
+    }
+  }
+  // The map keeps the filter's estimate of each landmark's position.
+  for (const MeasurementOutcome& outcome : report.outcomes) {
+    if (!ekf_.has_landmark(outcome.landmark_id)) continue;
+    Landmark landmark = map_.get(outcome.landmark_id);
+    landmark.mean = ekf_.landmark_position(outcome.landmark_id).cast<float>();
+    map_.update(landmark);
+  }
+}
+
+}  // namespace signature_slam
