@@ -110,4 +110,9 @@ class Pipeline {
   std::size_t frames_ = 0;
 };
 
+/// The filter's pose covariance as (x, y, z, rx, ry, rz) with rotations about the map axes, the
+/// layout of geometry_msgs/PoseWithCovariance. The planar model fills x, y and rz (yaw) only;
+/// the 6-DoF model's body-frame rotation error dtheta is rotated into the map frame (R dtheta).
+Eigen::Matrix<double, 6, 6> pose_covariance_map_axes(const EkfSlam& ekf);
+
 }  // namespace signature_slam

@@ -1,10 +1,10 @@
 // cluster_cloud: features + one sampler step on one PCD (issue 4's quality tool).
-#include <cmath>
 #include <cstdio>
 #include <string>
 
 #include "cli.hpp"
 #include "json.hpp"
+#include "signature_slam/colour_display.hpp"
 #include "signature_slam/pcd_io.hpp"
 #include "signature_slam/pipeline.hpp"
 #include "signature_slam/scene_evaluation.hpp"
@@ -24,16 +24,12 @@ const char* const kUsage =
     "  label is an object; points the pipeline dropped count as one extra cluster. --out writes\n"
     "  the output points coloured by cluster. The last line is one JSON object.\n";
 
-// A fixed palette (golden-angle hues) so cluster colours are distinct and repeatable.
 void colour_by_cluster(FeatureResult& result, const std::vector<ClusterSummary>& clusters) {
   result.rgb.assign(3 * result.obs.size(), 60);
   for (const ClusterSummary& cluster : clusters) {
-    const double hue = std::fmod(static_cast<double>(cluster.id) * 137.508, 360.0) / 60.0;
-    const double x = 1.0 - std::abs(std::fmod(hue, 2.0) - 1.0);
-    const double rgb[6][3] = {{1, x, 0}, {x, 1, 0}, {0, 1, x}, {0, x, 1}, {x, 0, 1}, {1, 0, x}};
-    const double* c = rgb[static_cast<int>(hue) % 6];
+    const Eigen::Vector3f c = 255.0f * cluster_colour(cluster.id);
     for (const std::uint32_t row : cluster.point_indices)
-      for (int k = 0; k < 3; ++k) result.rgb[3 * row + k] = static_cast<std::uint8_t>(255 * c[k]);
+      for (int k = 0; k < 3; ++k) result.rgb[3 * row + k] = static_cast<std::uint8_t>(c(k));
   }
 }
 

@@ -1,0 +1,192 @@
+// process_bag: runs the pipeline over a recorded bag without a roscore (rosbag C++ API): the same
+// SlamDriver as the node, then writes the map, the trajectory and per-frame statistics.
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2_msgs/TFMessage.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "cli.hpp"
+#include "json.hpp"
+#include "signature_slam/ros/cloud_msg.hpp"
+#include "signature_slam/ros/ros_config.hpp"
+#include "signature_slam/ros/slam_driver.hpp"
+#include "signature_slam/stopwatch.hpp"
+#include "signature_slam/yaml_params.hpp"
+
+namespace {
+
+using namespace signature_slam;
+using ros_glue::RosConfig;
+
+const char* const kUsage =
+    "usage: process_bag --bag FILE [--config YAML] [--cloud-topic T] [--map OUT.db]\n"
+    "                   [--trajectory OUT.txt] [--stats OUT.json]\n"
+    "  Runs the pipeline over every cloud of the bag (no roscore needed), with odometry and\n"
+    "  camera extrinsics from the bag's /tf and /tf_static. --config reads every section of a\n"
+    "  parameter file (config/default.yaml); --cloud-topic overrides ros/cloud_topic. Writes the\n"
+    "  map (SQLite), the trajectory of the base in the map frame (TUM: t x y z qx qy qz qw) and\n"
+    "  per-frame statistics. The last line is one JSON object with the run's figures.\n";
+
+struct Options {
+  PipelineConfig pipeline;
+  RosConfig ros;
+};
+
+Options read_options(const cli::Args& args) {
+  Options options;
+  if (args.has("config")) {
+    const YamlParamSource source = YamlParamSource::from_file(args.get("config"));
+    std::vector<std::string> known = PipelineConfig::sections();
+    known.push_back(RosConfig::kSection);
+    for (const std::string& section : source.sections()) {
+      require(std::find(known.begin(), known.end(), section) != known.end(), section,
+              "unknown section in " + args.get("config"));
+    }
+    options.pipeline = load_pipeline_config(source);
+    load_config(source, options.ros);
+  }
+  if (args.has("cloud-topic")) options.ros.cloud_topic = args.get("cloud-topic");
+  return options;
+}
+
+std::string topics_of(const rosbag::Bag& bag) {
+  std::string out;
+  const rosbag::View all(bag);
+  for (const rosbag::ConnectionInfo* c : all.getConnections()) {
+    if (out.find(c->topic + " ") == std::string::npos) out += c->topic + " (" + c->datatype + ") ";
+  }
+  return out.empty() ? "none" : out;
+}
+
+// Every transform of the bag, for lookups at any stamp of the recording.
+std::unique_ptr<tf2::BufferCore> read_tf(const rosbag::Bag& bag) {
+  const rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static"}));
+  const ros::Duration length = view.getEndTime() - view.getBeginTime();
+  auto buffer = std::make_unique<tf2::BufferCore>(length + ros::Duration(10.0));
+  for (const rosbag::MessageInstance& m : view) {
+    const auto msg = m.instantiate<tf2_msgs::TFMessage>();
+    if (!msg) continue;
+    for (const auto& transform : msg->transforms)
+      buffer->setTransform(transform, "bag", m.getTopic() == "/tf_static");
+  }
+  return buffer;
+}
+
+void progress(std::size_t done, std::size_t total, double seconds, std::size_t landmarks) {
+  if (isatty(STDERR_FILENO) == 0) return;
+  const int width = 30;
+  const int filled = total == 0 ? width : static_cast<int>(width * done / total);
+  std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu frames  %.1f fps  %zu landmarks", filled,
+               "##############################", width - filled, "", done, total,
+               seconds > 0 ? static_cast<double>(done) / seconds : 0.0, landmarks);
+  if (done == total) std::fputc('\n', stderr);
+}
+
+void run_bag(const rosbag::Bag& bag, const std::string& topic, ros_glue::SlamDriver& driver) {
+  const auto tf = read_tf(bag);
+  const rosbag::View view(bag, rosbag::TopicQuery(topic));
+  const Stopwatch clock;
+  std::size_t done = 0;
+  for (const rosbag::MessageInstance& m : view) {
+    ++done;
+    const auto msg = m.instantiate<sensor_msgs::PointCloud2>();
+    std::string why;
+    try {
+      if (!msg) throw std::invalid_argument("not a sensor_msgs/PointCloud2 message");
+      if (!driver.process(ros_glue::from_message(*msg), m.size(), *tf, why)) {
+        std::fprintf(stderr, "process_bag: frame %zu skipped: %s\n", done, why.c_str());
+      }
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "process_bag: frame %zu skipped: %s\n", done, e.what());
+    }
+    const Pipeline* p = driver.pipeline();
+    progress(done, view.size(), clock.ms() / 1e3, p == nullptr ? 0 : p->map().size());
+  }
+}
+
+void write_stats(const std::string& path, const RunStatistics& stats) {
+  std::ofstream out(path);
+  out << "[\n";
+  for (std::size_t i = 0; i < stats.frames().size(); ++i) {
+    const FrameStats& f = stats.frames()[i];
+    cli::JsonObject row, ms;
+    for (const auto& [stage, value] : f.ms) ms.add(stage, value);
+    row.add("stamp", static_cast<double>(f.stamp_ns) * 1e-9).add("input_points", f.input_points);
+    row.add("output_points", f.output_points).add("clusters", f.clusters).add("mapped", f.mapped);
+    row.add("new_landmarks", f.new_landmarks).add("matched", f.matched).add("gated", f.gated);
+    row.add("landmarks", f.landmarks).add("raw_bytes", f.raw_bytes).add("ms", ms);
+    out << "  " << row.str() << (i + 1 < stats.frames().size() ? ",\n" : "\n");
+  }
+  out << "]\n";
+  if (!out) throw std::runtime_error(path + ": cannot write the statistics");
+}
+
+cli::JsonObject summary(const ros_glue::SlamDriver& driver, std::size_t map_bytes) {
+  const RunStatistics& stats = driver.statistics();
+  const std::size_t landmarks = driver.pipeline() ? driver.pipeline()->map().size() : 0;
+  cli::JsonObject ms;
+  for (const auto& [stage, p] : stats.stage_ms()) {
+    cli::JsonObject q;
+    ms.add(stage, q.add("median", p.median).add("p95", p.p95));
+  }
+  cli::JsonObject out;
+  out.add("frames", stats.frames().size()).add("skipped_frames", driver.skipped());
+  out.add("input_points_mean", stats.mean_input_points());
+  out.add("downsampled_points_mean", stats.mean_output_points());
+  out.add("clusters_per_frame", stats.mean_clusters()).add("landmarks", landmarks);
+  out.add("map_bytes", map_bytes);
+  out.add("bytes_per_landmark",
+          landmarks ? static_cast<double>(map_bytes) / static_cast<double>(landmarks) : 0.0);
+  out.add(
+      "compression_ratio",
+      map_bytes ? static_cast<double>(stats.raw_bytes()) / static_cast<double>(map_bytes) : 0.0);
+  out.add("ms", ms);
+  return out;
+}
+
+int run(const cli::Args& args) {
+  const Options options = read_options(args);
+  rosbag::Bag bag;
+  try {
+    bag.open(args.require("bag"), rosbag::bagmode::Read);
+  } catch (const rosbag::BagException& e) {
+    throw std::runtime_error(args.get("bag") + ": cannot read bag: " + e.what());
+  }
+  if (rosbag::View(bag, rosbag::TopicQuery(options.ros.cloud_topic)).size() == 0) {
+    throw std::runtime_error(args.get("bag") + " has no messages on " + options.ros.cloud_topic +
+                             "; its topics: " + topics_of(bag));
+  }
+  ros_glue::SlamDriver driver(
+      options.pipeline, {options.ros.map_frame, options.ros.odom_frame, options.ros.base_frame});
+  run_bag(bag, options.ros.cloud_topic, driver);
+  if (driver.pipeline() == nullptr) throw std::runtime_error("no frame could be processed");
+  const std::string map_path =
+      args.get("map", std::filesystem::temp_directory_path() /
+                          ("process_bag_" + std::to_string(getpid()) + ".db"));
+  driver.pipeline()->map().save(map_path);
+  const std::size_t map_bytes = std::filesystem::file_size(map_path);
+  if (!args.has("map")) std::filesystem::remove(map_path);
+  if (args.has("trajectory")) write_tum(args.get("trajectory"), driver.trajectory());
+  if (args.has("stats")) write_stats(args.get("stats"), driver.statistics());
+  std::printf("%s\n", summary(driver, map_bytes).str().c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return cli::run_tool("process_bag", [&] {
+    const cli::Args args(argc, argv, {});
+    if (args.help()) {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    args.allow_only({"bag", "config", "cloud-topic", "map", "trajectory", "stats"});
+    return run(args);
+  });
+}

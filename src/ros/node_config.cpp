@@ -1,0 +1,38 @@
+#include <algorithm>
+
+#include "signature_slam/ros/ros_params.hpp"
+#include "signature_slam/ros/slam_node.hpp"
+
+namespace signature_slam::ros_glue {
+namespace {
+
+// Top-level names under the node's private namespace ("~features/leaf" -> "features").
+std::vector<std::string> private_sections(const ros::NodeHandle& pnh) {
+  std::vector<std::string> names;
+  std::vector<std::string> all;
+  ros::param::getParamNames(all);
+  const std::string prefix = pnh.getNamespace() + "/";
+  for (const std::string& name : all) {
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string rest = name.substr(prefix.size());
+    const std::string section = rest.substr(0, rest.find('/'));
+    if (std::find(names.begin(), names.end(), section) == names.end()) names.push_back(section);
+  }
+  return names;
+}
+
+}  // namespace
+
+RosConfig load_node_config(const ros::NodeHandle& pnh) {
+  std::vector<std::string> known = PipelineConfig::sections();
+  known.push_back(RosConfig::kSection);
+  for (const std::string& section : private_sections(pnh)) {
+    require(std::find(known.begin(), known.end(), section) != known.end(), pnh.resolveName(section),
+            "unknown parameter section");
+  }
+  RosConfig config;
+  load_config(RosParamSource(pnh), config);
+  return config;
+}
+
+}  // namespace signature_slam::ros_glue
