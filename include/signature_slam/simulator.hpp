@@ -193,9 +193,9 @@ class DepthCamera {
   const Intrinsics& intrinsics() const { return k_; }
   /// The cloud seen from `T_map_camera` (optical frame), in the camera frame: NaN where there is
   /// no hit or the depth is outside [min_range, max_range]; rgb and labels (object id, 0 for the
-  /// structure and invalid points) for every pixel. One seed per row is drawn from `rng`; each
-  /// row's noise comes from its own generator, so rows render in parallel (OpenMP) and the
-  /// result does not depend on the number of threads.
+  /// structure and invalid points) for every pixel. Noise: one draw of `rng` per valid pixel,
+  /// in pixel order, gives its four normal variates (a 2^16-bin quantile table, tails cut at
+  /// 4.3 sigma).
   RawCloud render(const Scene& scene, const Eigen::Isometry3d& T_map_camera, Rng& rng) const;
 
  private:

@@ -66,34 +66,37 @@ PixelRect project_bound(const SceneObject& obj, const Eigen::Isometry3d& T_camer
   return project_points(hull, k);
 }
 
-// Standard normal draws by Marsaglia's polar method, a pair per accepted point of the unit disc
-// (each candidate from one 64-bit draw of the generator, its 32-bit halves as coordinates).
-// Four draws per pixel make this the hot loop; it avoids the trigonometry of Box-Muller and the
-// overhead of std::normal_distribution.
-class UnitNormal {
- public:
-  double operator()(Rng& rng) {
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    double x = 0.0, y = 0.0, s = 0.0;
-    do {
-      const std::uint64_t bits = rng();
-      x = static_cast<double>(bits >> 32) * 0x1p-31 - 1.0;
-      y = static_cast<double>(bits & 0xffffffffu) * 0x1p-31 - 1.0;
-      s = x * x + y * y;
-    } while (s >= 1.0 || s == 0.0);
-    const double m = std::sqrt(-2.0 * std::log(s) / s);
-    spare_ = y * m;
-    has_spare_ = true;
-    return x * m;
-  }
+// Normal noise by table: entry k is the standard normal quantile at the middle of the k-th of
+// 2^16 equally likely bins, so a 16-bit uniform index draws a (finely discretised) normal with
+// tails cut at 4.3 sigma, rescaled to variance exactly 1. A pixel needs four draws (depth and
+// three colour channels), all from one 64-bit draw of the generator: this is the hot loop.
+constexpr std::size_t kNormalBins = 1u << 16;
 
- private:
-  double spare_ = 0.0;
-  bool has_spare_ = false;
-};
+std::vector<float> build_normal_table() {
+  std::vector<double> upper(kNormalBins / 2);
+  double x = 0.0;
+  for (std::size_t j = 0; j < upper.size(); ++j) {
+    // Upper-tail probability of bin kNormalBins / 2 + j; Newton on 0.5 erfc(x / sqrt 2) = q
+    // from the previous (smaller) root converges monotonically (the tail is convex).
+    const double q = (static_cast<double>(upper.size() - j) - 0.5) / kNormalBins;
+    for (int it = 0; it < 8; ++it)
+      x += (0.5 * std::erfc(x / M_SQRT2) - q) * std::sqrt(2.0 * M_PI) * std::exp(0.5 * x * x);
+    upper[j] = x;
+  }
+  double var = 0.0;
+  for (const double u : upper) var += u * u / static_cast<double>(upper.size());
+  std::vector<float> table(kNormalBins);
+  for (std::size_t j = 0; j < upper.size(); ++j) {
+    table[upper.size() + j] = static_cast<float>(upper[j] / std::sqrt(var));
+    table[upper.size() - 1 - j] = -table[upper.size() + j];
+  }
+  return table;
+}
+
+const std::vector<float>& normal_table() {
+  static const std::vector<float> table = build_normal_table();
+  return table;
+}
 
 // round(c + noise) clamped to [0, 255]; the offset keeps the truncated value positive, so the
 // cast rounds half up without a call to floor.
@@ -147,19 +150,14 @@ void DepthCamera::cast_objects(const Scene& scene, const Eigen::Isometry3d& T_ma
   }
 }
 
-// Rows are independent: each has its own generator, seeded from `rng` in row order, so the
-// output is the same whatever the number of threads.
 RawCloud DepthCamera::render(const Scene& scene, const Eigen::Isometry3d& T_map_camera,
                              Rng& rng) const {
   const Eigen::Matrix3d R = T_map_camera.linear();
   const Eigen::Vector3d o = T_map_camera.translation();
-  const auto width = static_cast<std::size_t>(k_.width);
   const int room = scene.room_of(o);
   std::vector<Hit> hits(rays_.size());
-#pragma omp parallel for schedule(static)
-  for (int v = 0; v < k_.height; ++v)
-    for (std::size_t i = v * width; i < (v + 1) * width; ++i)
-      hits[i] = scene.cast_structure(o, R * rays_[i], room);
+  for (std::size_t i = 0; i < rays_.size(); ++i)
+    hits[i] = scene.cast_structure(o, R * rays_[i], room);
   cast_objects(scene, T_map_camera, hits);
 
   RawCloud cloud;
@@ -169,22 +167,20 @@ RawCloud DepthCamera::render(const Scene& scene, const Eigen::Isometry3d& T_map_
   cloud.xyz.assign(3 * rays_.size(), kNaN);
   cloud.rgb.assign(3 * rays_.size(), 0);
   cloud.labels.assign(rays_.size(), 0);
-  std::vector<Rng::result_type> seeds(static_cast<std::size_t>(k_.height));
-  for (auto& seed : seeds) seed = rng();
-#pragma omp parallel for schedule(static)
-  for (int v = 0; v < k_.height; ++v) {
-    Rng row_rng(seeds[static_cast<std::size_t>(v)]);
-    UnitNormal unit;
-    for (std::size_t i = v * width; i < (v + 1) * width; ++i) {
-      // Rays have z = 1 in the camera frame, so the ray parameter is the depth z.
-      const double z = hits[i].t;
-      if (!(z >= min_range_ && z <= max_range_)) continue;
-      const double z_noisy = z + depth_noise_ * z * z * unit(row_rng);
-      for (int a = 0; a < 3; ++a) cloud.xyz[3 * i + a] = static_cast<float>(z_noisy * rays_[i][a]);
-      for (int a = 0; a < 3; ++a)
-        cloud.rgb[3 * i + a] = noisy_channel(hits[i].colour[a], colour_noise_ * unit(row_rng));
-      cloud.labels[i] = hits[i].label;
+  const std::vector<float>& normal = normal_table();
+  for (std::size_t i = 0; i < rays_.size(); ++i) {
+    // Rays have z = 1 in the camera frame, so the ray parameter is the depth z.
+    const double z = hits[i].t;
+    if (!(z >= min_range_ && z <= max_range_)) continue;
+    std::uint64_t bits = rng();
+    const double z_noisy = z + depth_noise_ * z * z * normal[bits & 0xffffu];
+    for (int a = 0; a < 3; ++a) cloud.xyz[3 * i + a] = static_cast<float>(z_noisy * rays_[i][a]);
+    for (int a = 0; a < 3; ++a) {
+      bits >>= 16;
+      cloud.rgb[3 * i + a] =
+          noisy_channel(hits[i].colour[a], colour_noise_ * normal[bits & 0xffffu]);
     }
+    cloud.labels[i] = hits[i].label;
   }
   return cloud;
 }

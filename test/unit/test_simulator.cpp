@@ -213,6 +213,15 @@ TEST(Simulator, DepthNoiseGrowsWithTheSquareOfRange) {
     const double sigma = 1.425e-3 * distance * distance;
     EXPECT_NEAR(std::sqrt(var), sigma, 0.015 * sigma) << "at " << distance << " m";
     EXPECT_NEAR(mean, distance, 5.0 * sigma / std::sqrt(static_cast<double>(z.size())));
+    // Gaussian shape: P(|e| < sigma) = erf(1 / sqrt 2) = 0.6827, P(|e| < 2 sigma) = 0.9545
+    // (binomial standard errors 0.0017 and 0.0008).
+    double within1 = 0.0, within2 = 0.0;
+    for (const double d : z) {
+      within1 += std::abs(d - distance) < sigma;
+      within2 += std::abs(d - distance) < 2.0 * sigma;
+    }
+    EXPECT_NEAR(within1 / static_cast<double>(z.size()), std::erf(M_SQRT1_2), 0.008);
+    EXPECT_NEAR(within2 / static_cast<double>(z.size()), std::erf(M_SQRT2), 0.004);
   }
 }
 
