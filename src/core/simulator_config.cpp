@@ -66,8 +66,8 @@ void validate_path(const SimulatorConfig& c) {
 }
 
 void validate_camera(const SimulatorConfig& c) {
-  require(c.width >= 1 && c.width <= 8192, kPrefix + "width", "must be in [1, 8192]");
-  require(c.height >= 1 && c.height <= 8192, kPrefix + "height", "must be in [1, 8192]");
+  require(c.width >= 1 && c.width <= 2048, kPrefix + "width", "must be in [1, 2048]");
+  require(c.height >= 1 && c.height <= 2048, kPrefix + "height", "must be in [1, 2048]");
   positive(c.fx, "fx");
   positive(c.fy, "fy");
   require(std::isfinite(c.cx), kPrefix + "cx", "must be finite");

@@ -95,6 +95,28 @@ bool fits(const SceneObject& obj, const Scene& scene, const std::vector<Eigen::V
   return true;
 }
 
+std::string near(const Eigen::Vector3d& p) {
+  return " near (" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ")";
+}
+
+// Every path sample (at the camera's height) is inside a room, and consecutive samples in
+// different rooms pass through a door; otherwise ConfigError naming simulator/<field>.
+void check_inside(const LoopPath& path, const Scene& rooms, double height, const char* field) {
+  const std::string key = std::string(SimulatorConfig::kSection) + "/" + field;
+  const std::vector<Eigen::Vector2d> samples = path_samples(path);
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const Eigen::Vector2d& a = samples[i];
+    const Eigen::Vector2d& b = samples[(i + 1) % samples.size()];
+    const Eigen::Vector3d p(a.x(), a.y(), height), q(b.x(), b.y(), height);
+    const int ra = rooms.room_of(p), rb = rooms.room_of(q);
+    require(ra >= 0, key, "the loop leaves the rooms" + near(p));
+    bool through_door = ra == rb || rb < 0;  // leaving is reported at the next sample
+    for (const auto& door : rooms.doors())
+      through_door = through_door || door.exteriorDistance(0.5 * (p + q)) <= (q - p).norm();
+    require(through_door, key, "the loop crosses a wall outside the door" + near(p));
+  }
+}
+
 const char* kind_name(ShapeKind kind) {
   return kind == ShapeKind::kBox ? "box" : kind == ShapeKind::kCylinder ? "cylinder" : "sphere";
 }
@@ -119,37 +141,20 @@ Scene build_rooms(const SimulatorConfig& c) {
 
 LoopPath build_path(const SimulatorConfig& c, const Scene& rooms) {
   c.validate();
-  LoopPath path;
-  std::string field = "waypoints";
   if (!c.waypoints.empty()) {
     std::vector<Eigen::Vector2d> points;
     for (std::size_t i = 0; i + 1 < c.waypoints.size(); i += 2)
       points.emplace_back(c.waypoints[i], c.waypoints[i + 1]);
-    path = LoopPath::through(points);
-  } else if (c.layout == "two_rooms") {
-    path = LoopPath::through(figure_eight(c));
-    field = "loop_radius";
-  } else {
-    path =
-        LoopPath::circle(Eigen::Vector2d(c.room_length / 2.0, c.room_width / 2.0), c.loop_radius);
-    field = "loop_radius";
+    const LoopPath path = LoopPath::through(points);
+    check_inside(path, rooms, c.camera_height, "waypoints");
+    return path;
   }
-  const std::vector<Eigen::Vector2d> samples = path_samples(path);
-  for (std::size_t i = 0; i < samples.size(); ++i) {
-    const Eigen::Vector3d p(samples[i].x(), samples[i].y(), c.camera_height);
-    const Eigen::Vector3d q(samples[(i + 1) % samples.size()].x(),
-                            samples[(i + 1) % samples.size()].y(), c.camera_height);
-    const int ra = rooms.room_of(p), rb = rooms.room_of(q);
-    require(ra >= 0, std::string(SimulatorConfig::kSection) + "/" + field,
-            "the loop leaves the rooms near (" + std::to_string(p.x()) + ", " +
-                std::to_string(p.y()) + ")");
-    bool through_door = ra == rb || rb < 0;  // leaving is reported at the next sample
-    for (const auto& door : rooms.doors())
-      through_door = through_door || door.exteriorDistance(0.5 * (p + q)) <= (q - p).norm();
-    require(through_door, std::string(SimulatorConfig::kSection) + "/" + field,
-            "the loop crosses a wall outside the door near (" + std::to_string(p.x()) + ", " +
-                std::to_string(p.y()) + ")");
-  }
+  const LoopPath path =
+      c.layout == "two_rooms"
+          ? LoopPath::through(figure_eight(c))
+          : LoopPath::circle(Eigen::Vector2d(c.room_length / 2.0, c.room_width / 2.0),
+                             c.loop_radius);
+  check_inside(path, rooms, c.camera_height, "loop_radius");
   return path;
 }
 

@@ -216,7 +216,10 @@ TEST(SimulatorSequence, LabelsNameTheSurfaceEachPointLiesOn) {
   while (sim.next(frame)) {
     const Eigen::Isometry3d T = frame.T_map_base * sim.T_base_camera();
     for (std::size_t i = 0; i < frame.cloud.size(); ++i) {
-      if (std::isnan(frame.cloud.xyz[3 * i])) continue;
+      const bool valid = std::isfinite(frame.cloud.xyz[3 * i]);
+      ASSERT_EQ(std::isfinite(frame.cloud.xyz[3 * i + 1]), valid) << "partly NaN point";
+      ASSERT_EQ(std::isfinite(frame.cloud.xyz[3 * i + 2]), valid) << "partly NaN point";
+      if (!valid) continue;
       const Eigen::Vector3d p =
           T * Eigen::Vector3d(frame.cloud.xyz[3 * i], frame.cloud.xyz[3 * i + 1],
                               frame.cloud.xyz[3 * i + 2]);
