@@ -238,7 +238,7 @@ class LoopPath {
 /// accumulated into T_odom_base.
 class Odometry {
  public:
-  Odometry(const SimulatorConfig& cfg, const Eigen::Isometry3d& T_odom_base0);
+  Odometry(const SimulatorConfig& cfg, const Eigen::Isometry3d& T_odom_base0);  // validates cfg
   const Eigen::Isometry3d& pose() const { return T_odom_base_; }
   /// Moves by the noisy version of T_prev_next (a planar motion of the base).
   const Eigen::Isometry3d& advance(const Eigen::Isometry3d& T_prev_next, Rng& rng);

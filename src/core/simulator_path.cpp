@@ -94,7 +94,7 @@ Eigen::Isometry3d LoopPath::pose_at(double s) const {
 }
 
 Odometry::Odometry(const SimulatorConfig& cfg, const Eigen::Isometry3d& T_odom_base0)
-    : translation_noise_(cfg.odom_translation_noise),
+    : translation_noise_((cfg.validate(), cfg.odom_translation_noise)),
       rotation_noise_(cfg.odom_rotation_noise),
       rotation_per_metre_(cfg.odom_rotation_per_metre),
       T_odom_base_(T_odom_base0) {}

@@ -52,12 +52,12 @@ double intersect_cylinder(const SceneObject& obj, const Eigen::Vector3d& o,
   const Eigen::Vector2d oc = o.head<2>() - obj.centre.head<2>();
   const Eigen::Vector2d dxy = d.head<2>();
   double best = kInf;
-  const double disc_a = dxy.squaredNorm();
+  const double a = dxy.squaredNorm();  // a t^2 + 2 b t + c = 0 on the side
   const double b = oc.dot(dxy);
-  const double disc = b * b - disc_a * (oc.squaredNorm() - r * r);
-  if (disc_a > 0.0 && disc >= 0.0) {
+  const double disc = b * b - a * (oc.squaredNorm() - r * r);
+  if (a > 0.0 && disc >= 0.0) {
     const double sq = std::sqrt(disc);
-    for (const double t : {(-b - sq) / disc_a, (-b + sq) / disc_a}) {
+    for (const double t : {(-b - sq) / a, (-b + sq) / a}) {
       const double z = o.z() + t * d.z();
       if (t > kEps && z >= z_lo && z <= z_hi) best = std::min(best, t);
     }

@@ -324,7 +324,17 @@ TEST(SimulatorSequence, BadConfigurationsNameTheField) {
   for (const auto& [yaml, expected] : cases)
     EXPECT_NE(error_of(yaml).find(expected), std::string::npos)
         << yaml << " gave '" << error_of(yaml) << "'";
+  const std::pair<const char*, const char*> more[] = {
+      {"simulator: {camera_height: 2.5}", "simulator/camera_height"},
+      {"simulator: {door_width: 6}", "simulator/door_width"},
+      {"simulator: {frame_rate: 0}", "simulator/frame_rate"},
+      {"simulator: {waypoints: 3}", "simulator/waypoints"},
+  };
+  for (const auto& [yaml, expected] : more)
+    EXPECT_NE(error_of(yaml).find(expected), std::string::npos)
+        << yaml << " gave '" << error_of(yaml) << "'";
   EXPECT_EQ(error_of("simulator: {width: 16, height: 12, laps: 1}"), "");
+  EXPECT_EQ(error_of("simulator: {waypoints: [2, 2, 6, 2, 6, 4, 2, 4], width: 8, height: 6}"), "");
 }
 
 TEST(SimulatorSequence, TooManyObjectsIsAClearError) {
