@@ -1,9 +1,12 @@
 // The landmark map: an SQLite database with an R*Tree index on the landmark extents.
 //
-// Choice (issue #5): the live map *is* an SQLite database, held in memory. The spatial query of
-// the decision layer is an R*Tree query on it, so the index that serves the query is the one in
-// the file; there is no second structure to keep consistent. `save` copies the in-memory
-// database page by page (SQLite backup API) into a temporary file in the target's directory,
+// Choice (issue #5): the landmarks live in memory (by id), and an in-memory SQLite database with
+// the file's schema holds one R*Tree row per landmark; the spatial query of the decision layer is
+// an R*Tree query on it. A row's box is the landmark's extent padded by kBoxPadding and is
+// rewritten only when the extent leaves it (or it grows too loose), so the many small updates of
+// matched landmarks touch only memory; their rows are written when the map is saved (an R*Tree
+// row update costs about 0.1 ms on this machine, an in-memory update nothing). `save` then copies
+// the database page by page (SQLite backup API) into a temporary file in the target's directory,
 // fsyncs it, renames it over the target and fsyncs the directory: a crash or an exception at any
 // point leaves the previous file intact. `load` reads the file read-only, checks it (SQLite
 // header and size, integrity, application id, schema version, every row) and only then returns
@@ -14,7 +17,8 @@
 // landmark are one thing, updated by one statement):
 //   landmark  R*Tree(id, min_x, max_x, min_y, max_y, min_z, max_z,
 //                    +first_seen, +last_seen, +observations, +sig)
-//     box = mean +- kExtentSigmas marginal standard deviations (float32, rounded outwards)
+//     box: contains the extent, mean +- kExtentSigmas marginal standard deviations, padded by
+//          up to 3 kBoxPadding (float32, rounded outwards)
 //     first_seen, last_seen: ns; observations: count
 //     sig = little-endian float32 mean[3], covariance upper triangle [xx xy xz yy yz zz], lambda,
 //           weight, colour_probs[V]  (4 (11 + V) bytes)
@@ -51,6 +55,7 @@ class MapStore {
   static constexpr int kSchemaVersion = 1;
   static constexpr std::int32_t kApplicationId = 0x53536C6D;  // "SSlm"
   static constexpr double kExtentSigmas = 2.0;  // marginal std devs, half-size of an extent box
+  static constexpr double kBoxPadding = 0.02;   // m, padding of the R*Tree box around the extent
 
   /// Called during `save` with the fraction copied so far (0..1]; an exception thrown from it
   /// aborts the save (the target file is left as it was) and propagates.
@@ -77,7 +82,8 @@ class MapStore {
 
   /// The landmark with `id`; throws std::out_of_range if there is none.
   Landmark get(std::uint64_t id) const;
-  /// Landmarks whose extent box meets the cube `centre` +- `radius` (R*Tree query), by id.
+  /// Landmarks whose R*Tree box meets the cube `centre` +- `radius`, by id: every landmark whose
+  /// extent meets the cube, and possibly some up to 3 kBoxPadding farther.
   std::vector<Landmark> query_box(const Eigen::Vector3d& centre, double radius) const;
   /// Every landmark, by id.
   std::vector<Landmark> all() const;
@@ -87,7 +93,7 @@ class MapStore {
   std::uint64_t next_id() const;
   /// Colour bins V of the map's landmarks; -1 while the map is empty and has never held one.
   int colour_bins() const;
-  /// The union of all extent boxes; all zero for an empty map.
+  /// The union of all extent boxes (unpadded); all zero for an empty map.
   Box3 bounds() const;
 
  private:

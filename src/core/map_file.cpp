@@ -100,6 +100,7 @@ void copy_database(sqlite3* from, sqlite3* to, const MapStore::SaveProgress& pro
 void MapStore::save(const std::string& path, const SaveProgress& progress) const {
   TempFile temp(temp_name(path));
   try {
+    impl_->flush();
     write_meta(impl_->db.get(), impl_->next_id, impl_->colour_bins);
     Db out = open_db(temp.path(), SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
     // The temporary file is discarded on any failure and synced explicitly below, so it needs

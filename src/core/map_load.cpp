@@ -72,23 +72,27 @@ std::int64_t meta_value(const std::string& path, sqlite3* db, const char* key) {
   return sqlite3_column_int64(stmt.get(), 0);
 }
 
-bool box_contains(sqlite3_stmt* stmt, const Landmark& lm) {
+Box3 row_box(sqlite3_stmt* stmt) {
+  Box3 box;
   for (int axis = 0; axis < 3; ++axis) {
-    const int lo = 5 + 2 * axis;
-    const double m = lm.mean[axis];
-    if (m < sqlite3_column_double(stmt, lo) || m > sqlite3_column_double(stmt, lo + 1))
-      return false;
+    box.min[axis] = sqlite3_column_double(stmt, 5 + 2 * axis);
+    box.max[axis] = sqlite3_column_double(stmt, 6 + 2 * axis);
   }
-  return true;
+  return box;
 }
 
-// Checks every landmark row and its extent box; returns the number of landmarks.
-std::size_t check_rows(const std::string& path, sqlite3* db, std::uint64_t next_id,
-                       int colour_bins) {
-  Stmt stmt = prepare(db,
+bool contains(const Box3& box, const Eigen::Vector3f& point) {
+  const Eigen::Vector3d p = point.cast<double>();
+  return (p - box.min).minCoeff() >= 0.0 && (box.max - p).minCoeff() >= 0.0;
+}
+
+}  // namespace
+
+void MapStore::Impl::read_rows(const std::string& path) {
+  sqlite3* raw = db.get();
+  Stmt stmt = prepare(raw,
                       "SELECT id, first_seen, last_seen, observations, sig, min_x, max_x, min_y,"
                       " max_y, min_z, max_z FROM landmark ORDER BY id");
-  std::size_t count = 0;
   int rc = SQLITE_ROW;
   while ((rc = sqlite3_step(stmt.get())) == SQLITE_ROW) {
     const Landmark lm = read_landmark(stmt.get());
@@ -96,15 +100,15 @@ std::size_t check_rows(const std::string& path, sqlite3* db, std::uint64_t next_
     const std::string problem = landmark_problem(lm);
     if (!problem.empty()) fail(path, where + problem);
     if (lm.id == 0 || lm.id >= next_id) fail(path, where + "id outside [1, next_id)");
-    if (lm.colour_probs.size() != colour_bins) fail(path, where + "wrong number of colour bins");
-    if (!box_contains(stmt.get(), lm)) fail(path, where + "extent box does not contain the mean");
-    ++count;
+    if (lm.colour_probs.size() != colour_bins) {
+      fail(path, where + "wrong number of colour bins");
+    }
+    const Box3 box = row_box(stmt.get());
+    if (!contains(box, lm.mean)) fail(path, where + "R*Tree box does not contain the mean");
+    entries.emplace(lm.id, Entry{lm, box});
   }
-  check(db, rc, "read landmarks", SQLITE_DONE);
-  return count;
+  check(raw, rc, "read landmarks", SQLITE_DONE);
 }
-
-}  // namespace
 
 MapStore MapStore::load(const std::string& path) {
   const int page_size = check_header(path);
@@ -119,13 +123,12 @@ MapStore MapStore::load(const std::string& path) {
     sqlite3* db = impl->db.get();
     const std::int64_t next_id = meta_value(path, db, "next_id");
     const std::int64_t colour_bins = meta_value(path, db, "colour_bins");
-    if (next_id < 1 || colour_bins < -1 || colour_bins > 65535)
+    if (next_id < 1 || colour_bins < -1 || colour_bins > 65535) {
       fail(path, "meta values out of range");
+    }
     impl->next_id = static_cast<std::uint64_t>(next_id);
     impl->colour_bins = static_cast<int>(colour_bins);
-    impl->count = check_rows(path, db, impl->next_id, impl->colour_bins);
-    if (impl->count > 0 && impl->colour_bins < 0)
-      fail(path, "meta colour_bins is -1 but map not empty");
+    impl->read_rows(path);
     return MapStore(std::move(impl));
   } catch (const SqliteError& e) {
     fail(path, e.what());

@@ -4,7 +4,9 @@
 #include <sqlite3.h>
 
 #include <cstdint>
+#include <map>
 #include <memory>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -75,16 +77,35 @@ void copy_database(sqlite3* from, sqlite3* to, const MapStore::SaveProgress& pro
 
 namespace signature_slam {
 
-/// The live map: an in-memory SQLite database and its prepared statements.
+/// One landmark of the live map and the box its R*Tree row holds (a padded superset of its
+/// extent; see MapStore::kBoxPadding).
+namespace map_detail {
+struct Entry {
+  Landmark landmark;
+  Box3 box;
+};
+}  // namespace map_detail
+
+/// The live map: the landmarks by id (authoritative), and an in-memory SQLite database whose
+/// R*Tree rows hold their boxes (always current) and signatures (current except for `dirty` ids,
+/// written by `flush`).
 struct MapStore::Impl {
   map_detail::Db db;
-  map_detail::Stmt insert, update, select_one, select_box, select_all;
+  map_detail::Stmt insert, update, select_box;
+  std::map<std::uint64_t, map_detail::Entry> entries;
+  std::set<std::uint64_t> dirty;
   std::uint64_t next_id = 1;
   int colour_bins = -1;
-  std::size_t count = 0;
 
   /// Takes an in-memory database that already holds the schema and prepares the statements.
   explicit Impl(map_detail::Db database);
+  /// Binds and runs `stmt` (insert or update) with the row of `entry`.
+  void write_row(sqlite3_stmt* stmt, const map_detail::Entry& entry);
+  /// Writes every dirty row, in one transaction.
+  void flush();
+  /// Checks every landmark row of a loaded file (`path` for messages) and fills `entries`;
+  /// `next_id` and `colour_bins` must be set. Throws MapFileError.
+  void read_rows(const std::string& path);
 };
 
 }  // namespace signature_slam

@@ -1,60 +1,14 @@
-// The live landmark map: SQLite helpers, the in-memory database and its queries.
+// The live landmark map: landmarks held in memory by id, an in-memory SQLite R*Tree of their
+// (padded) extent boxes serving the spatial query, rows written through lazily (map_store.hpp).
 #include "signature_slam/map_store.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include "map_sqlite.hpp"
 
 namespace signature_slam {
-namespace map_detail {
-
-Db open_db(const std::string& name, int flags) {
-  sqlite3* raw = nullptr;
-  const int rc = sqlite3_open_v2(name.c_str(), &raw, flags, nullptr);
-  Db db(raw);
-  if (rc != SQLITE_OK) {
-    throw SqliteError("cannot open: " +
-                      std::string(raw != nullptr ? sqlite3_errmsg(raw) : "out of memory"));
-  }
-  sqlite3_extended_result_codes(raw, 1);
-  return db;
-}
-
-void check(sqlite3* db, int rc, const char* what, int ok, int ok2) {
-  if (rc != ok && rc != ok2) throw SqliteError(std::string(what) + ": " + sqlite3_errmsg(db));
-}
-
-Stmt prepare(sqlite3* db, const char* sql) {
-  sqlite3_stmt* raw = nullptr;
-  check(db, sqlite3_prepare_v3(db, sql, -1, SQLITE_PREPARE_PERSISTENT, &raw, nullptr), sql);
-  return Stmt(raw);
-}
-
-void exec(sqlite3* db, const char* sql) {
-  check(db, sqlite3_exec(db, sql, nullptr, nullptr, nullptr), sql);
-}
-
-std::int64_t query_int(sqlite3* db, const char* sql) {
-  Stmt stmt = prepare(db, sql);
-  check(db, sqlite3_step(stmt.get()), sql, SQLITE_ROW);
-  return sqlite3_column_int64(stmt.get(), 0);
-}
-
-void create_schema(sqlite3* db) {
-  // 2 KiB pages: the smallest file at both 1,000 and 10,000 landmarks (measured, BENCHMARKS.md).
-  const std::string pragmas = "PRAGMA page_size = 2048; PRAGMA application_id = " +
-                              std::to_string(MapStore::kApplicationId) +
-                              "; PRAGMA user_version = " + std::to_string(MapStore::kSchemaVersion);
-  exec(db, pragmas.c_str());
-  // One R*Tree row per landmark: the extent box indexed, the signature in auxiliary columns.
-  exec(db,
-       "CREATE VIRTUAL TABLE landmark USING rtree(id, min_x, max_x, min_y, max_y, min_z, max_z,"
-       " +first_seen, +last_seen, +observations, +sig);"
-       "CREATE TABLE meta(key TEXT PRIMARY KEY, value INT NOT NULL) WITHOUT ROWID;");
-}
-
-}  // namespace map_detail
 
 using namespace map_detail;
 
@@ -66,34 +20,43 @@ MapStore::Impl::Impl(Db database)
                      "UPDATE landmark SET min_x = ?2, max_x = ?3, min_y = ?4, max_y = ?5,"
                      " min_z = ?6, max_z = ?7, first_seen = ?8, last_seen = ?9,"
                      " observations = ?10, sig = ?11 WHERE id = ?1")),
-      select_one(prepare(db.get(),
-                         "SELECT id, first_seen, last_seen, observations, sig FROM landmark"
-                         " WHERE id = ?1")),
       select_box(prepare(db.get(),
-                         "SELECT id, first_seen, last_seen, observations, sig FROM landmark"
-                         " WHERE max_x >= ?1 AND min_x <= ?2 AND max_y >= ?3 AND min_y <= ?4"
-                         " AND max_z >= ?5 AND min_z <= ?6 ORDER BY id")),
-      select_all(prepare(db.get(),
-                         "SELECT id, first_seen, last_seen, observations, sig FROM landmark"
-                         " ORDER BY id")) {}
+                         "SELECT id FROM landmark WHERE max_x >= ?1 AND min_x <= ?2"
+                         " AND max_y >= ?3 AND min_y <= ?4 AND max_z >= ?5 AND min_z <= ?6")) {}
+
+void MapStore::Impl::write_row(sqlite3_stmt* stmt, const Entry& entry) {
+  const Landmark& lm = entry.landmark;
+  const std::vector<unsigned char> sig = encode_signature(lm);
+  sqlite3* raw = db.get();
+  StmtScope scope(stmt);
+  check(raw, sqlite3_bind_int64(stmt, 1, static_cast<sqlite3_int64>(lm.id)), "bind");
+  for (int axis = 0; axis < 3; ++axis) {
+    check(raw, sqlite3_bind_double(stmt, 2 + 2 * axis, entry.box.min[axis]), "bind");
+    check(raw, sqlite3_bind_double(stmt, 3 + 2 * axis, entry.box.max[axis]), "bind");
+  }
+  check(raw, sqlite3_bind_int64(stmt, 8, lm.first_seen), "bind");
+  check(raw, sqlite3_bind_int64(stmt, 9, lm.last_seen), "bind");
+  check(raw, sqlite3_bind_int64(stmt, 10, lm.observations), "bind");
+  check(raw,
+        sqlite3_bind_blob(stmt, 11, sig.data(), static_cast<int>(sig.size()), SQLITE_TRANSIENT),
+        "bind");
+  check(raw, sqlite3_step(stmt), "write landmark row", SQLITE_DONE);
+}
+
+void MapStore::Impl::flush() {
+  if (dirty.empty()) return;
+  exec(db.get(), "BEGIN");
+  try {
+    for (const std::uint64_t id : dirty) write_row(update.get(), entries.at(id));
+  } catch (...) {
+    exec(db.get(), "ROLLBACK");
+    throw;
+  }
+  exec(db.get(), "COMMIT");
+  dirty.clear();
+}
 
 namespace {
-
-// Binds the 11 columns of a landmark row (see create_schema) to `stmt`.
-void bind_row(sqlite3* db, sqlite3_stmt* stmt, const Landmark& lm) {
-  const std::vector<unsigned char> sig = encode_signature(lm);
-  const Box3 box = extent(lm);
-  check(db, sqlite3_bind_int64(stmt, 1, static_cast<sqlite3_int64>(lm.id)), "bind");
-  for (int axis = 0; axis < 3; ++axis) {
-    check(db, sqlite3_bind_double(stmt, 2 + 2 * axis, box.min[axis]), "bind");
-    check(db, sqlite3_bind_double(stmt, 3 + 2 * axis, box.max[axis]), "bind");
-  }
-  check(db, sqlite3_bind_int64(stmt, 8, lm.first_seen), "bind");
-  check(db, sqlite3_bind_int64(stmt, 9, lm.last_seen), "bind");
-  check(db, sqlite3_bind_int64(stmt, 10, lm.observations), "bind");
-  check(db, sqlite3_bind_blob(stmt, 11, sig.data(), static_cast<int>(sig.size()), SQLITE_TRANSIENT),
-        "bind");
-}
 
 void check_landmark(const Landmark& lm, int colour_bins) {
   const std::string problem = landmark_problem(lm);
@@ -104,12 +67,18 @@ void check_landmark(const Landmark& lm, int colour_bins) {
   }
 }
 
-std::vector<Landmark> read_all(sqlite3* db, sqlite3_stmt* stmt) {
-  std::vector<Landmark> out;
-  int rc = SQLITE_ROW;
-  while ((rc = sqlite3_step(stmt)) == SQLITE_ROW) out.push_back(read_landmark(stmt));
-  check(db, rc, "query landmarks", SQLITE_DONE);
-  return out;
+Box3 padded(const Box3& box) {
+  const Eigen::Vector3d pad = Eigen::Vector3d::Constant(MapStore::kBoxPadding);
+  return {box.min - pad, box.max + pad};
+}
+
+// Whether `outer` contains `inner` and is not more than twice the padding larger on any side.
+bool still_fits(const Box3& outer, const Box3& inner) {
+  const Eigen::Vector3d lo = inner.min - outer.min;
+  const Eigen::Vector3d hi = outer.max - inner.max;
+  const double slack = 2.0 * MapStore::kBoxPadding;
+  return lo.minCoeff() >= 0.0 && hi.minCoeff() >= 0.0 && lo.maxCoeff() <= slack &&
+         hi.maxCoeff() <= slack;
 }
 
 }  // namespace
@@ -127,58 +96,72 @@ MapStore::~MapStore() = default;
 
 std::uint64_t MapStore::add(const Landmark& landmark) {
   check_landmark(landmark, impl_->colour_bins);
-  Landmark lm = landmark;
-  lm.id = impl_->next_id;
-  sqlite3* db = impl_->db.get();
-  StmtScope scope(impl_->insert.get());
-  bind_row(db, impl_->insert.get(), lm);
-  check(db, sqlite3_step(impl_->insert.get()), "insert landmark", SQLITE_DONE);
-  impl_->colour_bins = static_cast<int>(lm.colour_probs.size());
-  ++impl_->count;
+  Entry entry{landmark, padded(extent(landmark))};
+  entry.landmark.id = impl_->next_id;
+  impl_->write_row(impl_->insert.get(), entry);
+  impl_->entries.emplace(entry.landmark.id, std::move(entry));
+  impl_->colour_bins = static_cast<int>(landmark.colour_probs.size());
   return impl_->next_id++;
 }
 
 void MapStore::update(const Landmark& landmark) {
   check_landmark(landmark, impl_->colour_bins);
-  sqlite3* db = impl_->db.get();
-  StmtScope scope(impl_->update.get());
-  bind_row(db, impl_->update.get(), landmark);
-  check(db, sqlite3_step(impl_->update.get()), "update landmark", SQLITE_DONE);
-  if (sqlite3_changes(db) != 1) {
+  const auto it = impl_->entries.find(landmark.id);
+  if (it == impl_->entries.end()) {
     throw std::out_of_range("no landmark with id " + std::to_string(landmark.id));
   }
+  Entry& entry = it->second;
+  const Box3 exact = extent(landmark);
+  entry.landmark = landmark;
+  if (still_fits(entry.box, exact)) {
+    impl_->dirty.insert(landmark.id);
+    return;
+  }
+  entry.box = padded(exact);
+  impl_->write_row(impl_->update.get(), entry);
+  impl_->dirty.erase(landmark.id);
 }
 
 Landmark MapStore::get(std::uint64_t id) const {
-  sqlite3_stmt* stmt = impl_->select_one.get();
-  StmtScope scope(stmt);
-  check(impl_->db.get(), sqlite3_bind_int64(stmt, 1, static_cast<sqlite3_int64>(id)), "bind");
-  const int rc = sqlite3_step(stmt);
-  if (rc == SQLITE_DONE) throw std::out_of_range("no landmark with id " + std::to_string(id));
-  check(impl_->db.get(), rc, "get landmark", SQLITE_ROW);
-  return read_landmark(stmt);
+  const auto it = impl_->entries.find(id);
+  if (it == impl_->entries.end())
+    throw std::out_of_range("no landmark with id " + std::to_string(id));
+  return it->second.landmark;
 }
 
 std::vector<Landmark> MapStore::query_box(const Eigen::Vector3d& centre, double radius) const {
   if (!centre.allFinite() || !std::isfinite(radius) || radius < 0.0) {
     throw std::invalid_argument("query_box: centre and radius must be finite, radius >= 0");
   }
+  sqlite3* db = impl_->db.get();
   sqlite3_stmt* stmt = impl_->select_box.get();
   StmtScope scope(stmt);
   for (int axis = 0; axis < 3; ++axis) {
-    check(impl_->db.get(), sqlite3_bind_double(stmt, 1 + 2 * axis, centre[axis] - radius), "bind");
-    check(impl_->db.get(), sqlite3_bind_double(stmt, 2 + 2 * axis, centre[axis] + radius), "bind");
+    check(db, sqlite3_bind_double(stmt, 1 + 2 * axis, centre[axis] - radius), "bind");
+    check(db, sqlite3_bind_double(stmt, 2 + 2 * axis, centre[axis] + radius), "bind");
   }
-  return read_all(impl_->db.get(), stmt);
+  std::vector<std::uint64_t> ids;
+  int rc = SQLITE_ROW;
+  while ((rc = sqlite3_step(stmt)) == SQLITE_ROW) {
+    ids.push_back(static_cast<std::uint64_t>(sqlite3_column_int64(stmt, 0)));
+  }
+  check(db, rc, "query landmarks", SQLITE_DONE);
+  std::sort(ids.begin(), ids.end());
+  std::vector<Landmark> out;
+  out.reserve(ids.size());
+  for (const std::uint64_t id : ids) out.push_back(impl_->entries.at(id).landmark);
+  return out;
 }
 
 std::vector<Landmark> MapStore::all() const {
-  StmtScope scope(impl_->select_all.get());
-  return read_all(impl_->db.get(), impl_->select_all.get());
+  std::vector<Landmark> out;
+  out.reserve(impl_->entries.size());
+  for (const auto& [id, entry] : impl_->entries) out.push_back(entry.landmark);
+  return out;
 }
 
 std::size_t MapStore::size() const {
-  return impl_->count;
+  return impl_->entries.size();
 }
 std::uint64_t MapStore::next_id() const {
   return impl_->next_id;
@@ -189,14 +172,12 @@ int MapStore::colour_bins() const {
 
 Box3 MapStore::bounds() const {
   Box3 box;
-  if (impl_->count == 0) return box;
-  Stmt stmt = prepare(impl_->db.get(),
-                      "SELECT min(min_x), max(max_x), min(min_y), max(max_y), min(min_z),"
-                      " max(max_z) FROM landmark");
-  check(impl_->db.get(), sqlite3_step(stmt.get()), "bounds", SQLITE_ROW);
-  for (int axis = 0; axis < 3; ++axis) {
-    box.min[axis] = sqlite3_column_double(stmt.get(), 2 * axis);
-    box.max[axis] = sqlite3_column_double(stmt.get(), 2 * axis + 1);
+  bool first = true;
+  for (const auto& [id, entry] : impl_->entries) {
+    const Box3 e = extent(entry.landmark);
+    box.min = first ? e.min : Eigen::Vector3d(box.min.cwiseMin(e.min));
+    box.max = first ? e.max : Eigen::Vector3d(box.max.cwiseMax(e.max));
+    first = false;
   }
   return box;
 }

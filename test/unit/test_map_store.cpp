@@ -98,9 +98,10 @@ TEST_F(MapStoreTest, ThousandLandmarksRoundTripBitExact) {
 }
 
 TEST_F(MapStoreTest, BoxQueryEqualsBruteForceOverExtents) {
-  // Independent computation: intersect the query cube with every landmark's extent box
-  // (mean +- 2 marginal sd) by hand. The R*Tree stores float boxes rounded outwards, so only
-  // landmarks clearly inside or outside (by 1e-5 m) are compared.
+  // Independent computation: intersect the query cube with every landmark's box (a new
+  // landmark's is its extent, mean +- 2 marginal sd, padded by kBoxPadding) by hand. The R*Tree
+  // stores float boxes rounded outwards, so only landmarks clearly inside or outside (by 1e-5 m)
+  // are compared.
   std::vector<Landmark> added;
   const MapStore map = random_map(2000, 2, &added);
   Rng rng(3);
@@ -113,7 +114,8 @@ TEST_F(MapStoreTest, BoxQueryEqualsBruteForceOverExtents) {
     for (const Landmark& lm : added) {
       const Eigen::Vector3d m = lm.mean.cast<double>();
       const Eigen::Vector3d half =
-          MapStore::kExtentSigmas * lm.covariance.diagonal().cast<double>().cwiseSqrt();
+          MapStore::kExtentSigmas * lm.covariance.diagonal().cast<double>().cwiseSqrt() +
+          Eigen::Vector3d::Constant(MapStore::kBoxPadding);
       const Eigen::Vector3d gap = ((m - c).cwiseAbs() - half - Eigen::Vector3d::Constant(r));
       const bool in = std::find(got.begin(), got.end(), lm.id) != got.end();
       if (gap.maxCoeff() < -1e-5) {
@@ -138,6 +140,36 @@ TEST_F(MapStoreTest, IdsContinueAfterReloadAndUpdatesPersist) {
   Rng rng(5);
   EXPECT_EQ(second.add(test::random_landmark(rng, 10)), 6u);
   EXPECT_EQ(second.size(), 6u);
+}
+
+TEST_F(MapStoreTest, UpdatesKeepTheIndexAndTheFileCurrent) {
+  // A landmark dragged 1 m in 1 cm steps (each step inside the box padding, some not): after
+  // every step the spatial query at its new mean finds it; at the end the query at its old
+  // place does not; after a save and load every landmark equals the live one bit for bit.
+  std::vector<Landmark> added;
+  MapStore map = random_map(300, 12, &added);
+  Landmark lm = map.get(1);
+  const Eigen::Vector3d start = lm.mean.cast<double>();
+  for (int step = 1; step <= 100; ++step) {
+    lm.mean.x() += 0.01f;
+    lm.observations += 1;
+    map.update(lm);
+    bool found = false;
+    for (const Landmark& near : map.query_box(lm.mean.cast<double>(), 0.001)) {
+      found = found || near.id == 1;
+    }
+    ASSERT_TRUE(found) << "step " << step;
+  }
+  for (const Landmark& near : map.query_box(start, 0.001)) EXPECT_NE(near.id, 1u);
+  Landmark small = map.get(2);
+  small.observations = 7;  // no move: only the stored signature changes
+  map.update(small);
+  map.save(path("map.db"));
+  const MapStore loaded = MapStore::load(path("map.db"));
+  const std::vector<Landmark> live = map.all(), back = loaded.all();
+  ASSERT_EQ(live.size(), back.size());
+  for (std::size_t i = 0; i < live.size(); ++i) EXPECT_TRUE(bit_equal(live[i], back[i])) << i;
+  EXPECT_EQ(loaded.get(2).observations, 7u);
 }
 
 TEST_F(MapStoreTest, EmptyMapRoundTrips) {
