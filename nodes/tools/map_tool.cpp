@@ -34,6 +34,24 @@ std::string num(double v) {
   return buf;
 }
 
+// `text` as a JSON string literal.
+std::string quoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char ch : text) {
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (static_cast<unsigned char>(ch) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(ch));
+      out += buf;
+    } else {
+      out += ch;
+    }
+  }
+  return out + "\"";
+}
+
 std::string vec3(const Eigen::Vector3d& v) {
   return "[" + num(v.x()) + "," + num(v.y()) + "," + num(v.z()) + "]";
 }
@@ -51,8 +69,8 @@ int info(const std::string& path) {
   std::cout << "map " << path << ": " << map.size() << " landmarks, " << bytes << " bytes, "
             << "colour bins " << map.colour_bins() << ", next id " << map.next_id() << "\n";
   std::ostringstream json;
-  json << "{\"file\":\"" << path << "\",\"landmarks\":" << map.size() << ",\"file_bytes\":" << bytes
-       << ",\"bytes_per_landmark\":"
+  json << "{\"file\":" << quoted(path) << ",\"landmarks\":" << map.size()
+       << ",\"file_bytes\":" << bytes << ",\"bytes_per_landmark\":"
        << (map.size() > 0 ? num(static_cast<double>(bytes) / static_cast<double>(map.size()))
                           : "null")
        << ",\"schema_version\":" << MapStore::kSchemaVersion
