@@ -318,5 +318,25 @@ TEST(Decision, ConfigIsValidatedAndNamesTheField) {
   EXPECT_THROW(DecisionLayer(bad, map), ConfigError);
 }
 
+// Every field of a DecisionConfig as a number (switches as 0 / 1), in visit order.
+struct Values {
+  std::vector<double> values;
+  void operator()(const char*, double& v) { values.push_back(v); }
+  void operator()(const char*, bool& v) { values.push_back(v ? 1.0 : 0.0); }
+};
+
+TEST(Decision, DefaultYamlListsEveryFieldWithItsDefault) {
+  const std::filesystem::path repo =
+      std::filesystem::path(__FILE__).parent_path().parent_path().parent_path();
+  const YamlParamSource yaml = YamlParamSource::from_file((repo / "config/default.yaml").string());
+  EXPECT_EQ(yaml.keys(DecisionConfig::kSection), field_names(DecisionConfig{}));
+  DecisionConfig loaded, defaults;
+  load_config(yaml, loaded);
+  Values a, b;
+  loaded.visit(a);
+  defaults.visit(b);
+  EXPECT_EQ(a.values, b.values);
+}
+
 }  // namespace
 }  // namespace signature_slam
