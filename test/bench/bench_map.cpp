@@ -81,6 +81,24 @@ void BM_Decision(benchmark::State& state) {
 }
 BENCHMARK(BM_Decision)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 
+// A frame of 20 clusters that match nothing (each a new landmark, an R*Tree insert): the worst
+// case of a frame. The map grows by 20 landmarks per iteration.
+void BM_DecisionAllNew(benchmark::State& state) {
+  MapStore map = make_map(static_cast<int>(state.range(0)));
+  DecisionLayer layer(DecisionConfig{}, map);
+  std::vector<ClusterSummary> clusters = frame_for(map);
+  StampNs stamp = 0;
+  for (auto _ : state) {
+    ++stamp;
+    for (std::size_t k = 0; k < clusters.size(); ++k) {
+      clusters[k].mu =
+          Eigen::Vector3d(0.5 * static_cast<double>(k), 0.5 * static_cast<double>(stamp), 50.0);
+    }
+    benchmark::DoNotOptimize(layer.process(clusters, stamp));
+  }
+}
+BENCHMARK(BM_DecisionAllNew)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+
 void BM_Save(benchmark::State& state) {
   const MapStore map = make_map(static_cast<int>(state.range(0)));
   const std::string file = temp_dir() + "/save_" + std::to_string(state.range(0)) + ".db";
