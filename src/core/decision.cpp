@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -81,6 +80,27 @@ SignatureView view_of(const ClusterSummary& c) {
   return {c.mu, c.sigma, c.colour_probs, c.lambda};
 }
 
+// Steps 1-2 for cluster i: its candidates (landmark means within the radius), the lowest-score
+// pair reported for it, and the pairs that pass every enabled threshold.
+std::vector<Landmark> evaluate(const DecisionLayer& layer, MapStore& map, const ClusterSummary& c,
+                               std::size_t i, ClusterDecision& out, std::vector<Pair>& pairs) {
+  const DecisionConfig& cfg = layer.config();
+  std::vector<Landmark> near = map.query_box(c.mu, cfg.search_radius);
+  near.erase(std::remove_if(near.begin(), near.end(),
+                            [&](const Landmark& lm) {
+                              return (lm.mean.cast<double>() - c.mu).norm() > cfg.search_radius;
+                            }),
+             near.end());
+  out.candidates = near.size();
+  for (std::size_t k = 0; k < near.size(); ++k) {
+    const DivergenceVector d = divergences(view_of(c), near[k].view(), cfg.covariance_floor);
+    const double s = layer.score(d);
+    if (k == 0 || s < out.score) out = {0, true, d, s, near[k].id, near.size()};
+    if (layer.passes(d)) pairs.push_back({d, s, i, k});
+  }
+  return near;
+}
+
 }  // namespace
 
 std::vector<ClusterDecision> DecisionLayer::process(const std::vector<ClusterSummary>& clusters,
@@ -90,31 +110,13 @@ std::vector<ClusterDecision> DecisionLayer::process(const std::vector<ClusterSum
     check_cluster(clusters[i], i, colour_bins);
     colour_bins = static_cast<int>(clusters[i].colour_probs.size());
   }
-
   std::vector<ClusterDecision> out(clusters.size());
   std::vector<std::vector<Landmark>> candidates(clusters.size());
   std::vector<Pair> pairs;
   for (std::size_t i = 0; i < clusters.size(); ++i) {
-    const ClusterSummary& c = clusters[i];
-    std::vector<Landmark> near = map_.query_box(c.mu, config_.search_radius);
-    near.erase(std::remove_if(near.begin(), near.end(),
-                              [&](const Landmark& lm) {
-                                return (lm.mean.cast<double>() - c.mu).norm() >
-                                       config_.search_radius;
-                              }),
-               near.end());
-    out[i].candidates = near.size();
-    out[i].score = std::numeric_limits<double>::infinity();
-    for (std::size_t k = 0; k < near.size(); ++k) {
-      const DivergenceVector d = divergences(view_of(c), near[k].view(), config_.covariance_floor);
-      const double s = score(d);
-      if (s < out[i].score) out[i] = {0, true, d, s, near[k].id, near.size()};
-      if (passes(d)) pairs.push_back({d, s, i, k});
-    }
-    if (near.empty()) out[i].score = 0.0;
-    candidates[i] = std::move(near);
+    candidates[i] = evaluate(*this, map_, clusters[i], i, out[i], pairs);
   }
-
+  // Step 3: passing pairs by increasing score; ties by cluster index, then landmark id.
   std::sort(pairs.begin(), pairs.end(), [&](const Pair& x, const Pair& y) {
     if (x.score != y.score) return x.score < y.score;
     if (x.cluster != y.cluster) return x.cluster < y.cluster;
@@ -131,7 +133,7 @@ std::vector<ClusterDecision> DecisionLayer::process(const std::vector<ClusterSum
     cluster_taken[p.cluster] = true;
     landmarks_taken.push_back(lm.id);
     out[p.cluster] = {lm.id, false, p.divergences, p.score, lm.id, candidates[p.cluster].size()};
-    map_.update(merge_observation(lm, clusters[p.cluster], stamp, config_.merge_decay));
+    map_.update(merge_observation(lm, clusters[p.cluster], stamp, config_.merge_decay));  // step 4
   }
   for (std::size_t i = 0; i < clusters.size(); ++i) {
     if (cluster_taken[i]) continue;

@@ -16,8 +16,8 @@ Db open_db(const std::string& name, int flags) {
   return db;
 }
 
-void check(sqlite3* db, int rc, const char* what, int ok, int ok2) {
-  if (rc != ok && rc != ok2) throw SqliteError(std::string(what) + ": " + sqlite3_errmsg(db));
+void check(sqlite3* db, int rc, const char* what, int ok) {
+  if (rc != ok) throw SqliteError(std::string(what) + ": " + sqlite3_errmsg(db));
 }
 
 Stmt prepare(sqlite3* db, const char* sql) {

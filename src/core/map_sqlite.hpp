@@ -33,8 +33,8 @@ using Stmt = std::unique_ptr<sqlite3_stmt, StmtFinalizer>;
 
 /// Opens `name` with `flags`; throws SqliteError.
 Db open_db(const std::string& name, int flags);
-/// Throws SqliteError("<what>: <SQLite message>") unless rc is one of the `ok` codes.
-void check(sqlite3* db, int rc, const char* what, int ok = SQLITE_OK, int ok2 = SQLITE_OK);
+/// Throws SqliteError("<what>: <SQLite message>") unless rc == ok.
+void check(sqlite3* db, int rc, const char* what, int ok = SQLITE_OK);
 Stmt prepare(sqlite3* db, const char* sql);
 void exec(sqlite3* db, const char* sql);
 /// Runs a one-row, one-column integer query.
