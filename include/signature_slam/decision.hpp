@@ -6,7 +6,7 @@
 //     cluster's mean, fetched by an R*Tree query of the map (never a scan of the whole map).
 //  2. For each candidate the divergence vector d (divergence.hpp, observation against landmark)
 //     and the combined score  s = sum over enabled k of weight_k * d_k / max_k : each divergence
-//     in units of its threshold, so s < sum of enabled weights for every candidate that passes.
+//     in units of its threshold, so s <= sum of enabled weights for every candidate that passes.
 //     A pair passes when every enabled d_k <= max_k.
 //  3. Matching: passing pairs are taken in increasing score (ties: cluster index, then landmark
 //     id); a pair is accepted when neither its cluster nor its landmark is taken. So each cluster

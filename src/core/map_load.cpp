@@ -63,6 +63,9 @@ void check_identity(const std::string& path, sqlite3* db) {
     fail(path, "schema version " + std::to_string(version) + ", this build reads version " +
                    std::to_string(MapStore::kSchemaVersion));
   }
+  // quick_check sees the B-trees only; the R*Tree's own structure is checked by its module.
+  const std::string tree = single_text(db, "SELECT rtreecheck('landmark')");
+  if (tree != "ok") fail(path, "corrupt R*Tree: " + tree);
 }
 
 std::int64_t meta_value(const std::string& path, sqlite3* db, const char* key) {
