@@ -32,8 +32,8 @@ struct Landmark {
 
 /// Why `lm` is not a valid landmark, or "" when it is: finite mean; covariance finite, symmetric
 /// and positive semi-definite (to 1e-6 relative, float rounding); colour probabilities finite,
-/// >= 0 and summing to 1 (to 1e-4); lambda and weight finite and > 0; last_seen >= first_seen;
-/// observations >= 1.
+/// > 0 (Dirichlet means never are 0, and a 0 would make the categorical KL infinite) and summing
+/// to 1 (to 1e-4); lambda and weight finite and > 0; last_seen >= first_seen; observations >= 1.
 std::string landmark_problem(const Landmark& lm);
 
 }  // namespace signature_slam

@@ -103,7 +103,7 @@ std::string landmark_problem(const Landmark& lm) {
   if (!cov.empty()) return cov;
   if (lm.colour_probs.size() > 0) {
     const Eigen::VectorXd p = lm.colour_probs.cast<double>();
-    if (!p.allFinite() || p.minCoeff() < 0.0) return "colour probabilities not finite and >= 0";
+    if (!p.allFinite() || !(p.minCoeff() > 0.0)) return "colour probabilities not finite and > 0";
     if (std::abs(p.sum() - 1.0) > 1e-4) return "colour probabilities do not sum to 1";
   }
   if (!std::isfinite(lm.lambda) || !(lm.lambda > 0.0f)) return "lambda is not finite and > 0";

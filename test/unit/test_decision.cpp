@@ -272,12 +272,13 @@ TEST(Decision, BadClustersAreRefusedAndLeaveTheMapUnchanged) {
   layer.process({cluster(kPlace, kYellow)}, 1);
   const Landmark before = map.get(1);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::vector<ClusterSummary> bad(5, cluster(kPlace, kYellow));
+  std::vector<ClusterSummary> bad(6, cluster(kPlace, kYellow));
   bad[0].mu.x() = nan;
   bad[1].n_points = 0;
   bad[2].lambda = -1.0;
   bad[3].sigma(0, 0) = -0.5;
   bad[4].colour_probs = Eigen::VectorXd::Constant(3, 1.0 / 3.0);
+  bad[5].colour_probs[0] = std::numeric_limits<double>::infinity();
   for (const ClusterSummary& b : bad) {
     try {
       layer.process({cluster(kPlace, kYellow), b}, 2);

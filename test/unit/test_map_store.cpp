@@ -185,7 +185,7 @@ TEST_F(MapStoreTest, BadLandmarksAreRefused) {
   Rng rng(6);
   const Landmark good = test::random_landmark(rng, 10);
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  std::vector<Landmark> bad(7, good);
+  std::vector<Landmark> bad(8, good);
   bad[0].mean.x() = nan;
   bad[1].covariance(0, 0) = -1.0f;  // not PSD
   bad[2].covariance(0, 1) += 0.5f;  // not symmetric
@@ -193,6 +193,8 @@ TEST_F(MapStoreTest, BadLandmarksAreRefused) {
   bad[4].lambda = 0.0f;
   bad[5].last_seen = bad[5].first_seen - 1;
   bad[6].weight = std::numeric_limits<float>::infinity();
+  bad[7].colour_probs[0] += bad[7].colour_probs[1];  // a zero bin (infinite categorical KL)
+  bad[7].colour_probs[1] = 0.0f;
   for (const Landmark& lm : bad) EXPECT_THROW(map.add(lm), std::invalid_argument);
   EXPECT_EQ(map.size(), 0u);
   EXPECT_EQ(map.add(good), 1u);
