@@ -266,6 +266,39 @@ TEST_F(MapStoreTest, CorruptRowIsRefusedNamingTheLandmark) {
       << load_error(path("nan.db"));
 }
 
+TEST_F(MapStoreTest, CorruptIndexIsRefused) {
+  // An R*Tree leaf entry is the rowid (8 bytes) then min_x, max_x, ... as float32, all
+  // big-endian; min_x of a new landmark is mean_x - 2 sd_x - kBoxPadding rounded down to a
+  // float. Overwrite landmark 1's min_x with 1000 m: its box no longer contains its mean (nor
+  // fits in its parent node), which the R*Tree check or the row check must report.
+  std::vector<Landmark> added;
+  random_map(50, 13, &added).save(path("map.db"));
+  const Landmark& lm = added[0];
+  const double min_x = lm.mean.x() - MapStore::kExtentSigmas * std::sqrt(lm.covariance(0, 0)) -
+                       MapStore::kBoxPadding;
+  float f = static_cast<float>(min_x);
+  if (f > min_x) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  const auto big_endian = [](float v) {
+    std::uint32_t u = 0;
+    std::memcpy(&u, &v, sizeof u);
+    std::vector<char> b(4);
+    for (int i = 0; i < 4; ++i) b[i] = static_cast<char>((u >> (24 - 8 * i)) & 0xff);
+    return b;
+  };
+  std::vector<char> pattern = {0, 0, 0, 0, 0, 0, 0, 1};
+  const std::vector<char> coordinate = big_endian(f);
+  pattern.insert(pattern.end(), coordinate.begin(), coordinate.end());
+  std::vector<char> bytes = read_bytes(path("map.db"));
+  const auto at = std::search(bytes.begin(), bytes.end(), pattern.begin(), pattern.end());
+  ASSERT_NE(at, bytes.end());
+  const std::vector<char> far = big_endian(1000.0f);
+  std::copy(far.begin(), far.end(), at + 8);
+  write_bytes(path("index.db"), bytes);
+  const std::string error = load_error(path("index.db"));
+  EXPECT_NE(error.find("map file '" + path("index.db") + "'"), std::string::npos) << error;
+  EXPECT_NE(error.find("R*Tree"), std::string::npos) << error;
+}
+
 TEST_F(MapStoreTest, InterruptedSaveLeavesThePreviousFileLoadable) {
   std::vector<Landmark> old_landmarks;
   random_map(200, 10, &old_landmarks).save(path("map.db"));
