@@ -319,6 +319,29 @@ TEST(Decision, ConfigIsValidatedAndNamesTheField) {
   EXPECT_THROW(DecisionLayer(bad, map), ConfigError);
 }
 
+TEST(Decision, SameInputGivesTheSameOutput) {
+  // Three frames of 15 random clusters into two fresh maps: identical decisions and landmarks.
+  const auto run = [] {
+    Rng rng(21);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    MapStore map;
+    DecisionLayer layer(DecisionConfig{}, map);
+    std::vector<std::uint64_t> ids;
+    for (int frame = 0; frame < 3; ++frame) {
+      std::vector<ClusterSummary> clusters;
+      for (int i = 0; i < 15; ++i) {
+        clusters.push_back(cluster({u(rng), u(rng), u(rng)}, i % kBins, 0.04 + 0.02 * u(rng)));
+      }
+      for (const ClusterDecision& d : layer.process(clusters, frame)) ids.push_back(d.landmark_id);
+    }
+    std::vector<float> means;
+    for (const Landmark& lm : map.all())
+      means.insert(means.end(), lm.mean.data(), lm.mean.data() + 3);
+    return std::make_pair(ids, means);
+  };
+  EXPECT_EQ(run(), run());
+}
+
 // Every field of a DecisionConfig as a number (switches as 0 / 1), in visit order.
 struct Values {
   std::vector<double> values;
