@@ -272,12 +272,13 @@ TEST(Decision, BadClustersAreRefusedAndLeaveTheMapUnchanged) {
   layer.process({cluster(kPlace, kYellow)}, 1);
   const Landmark before = map.get(1);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::vector<ClusterSummary> bad(5, cluster(kPlace, kYellow));
+  std::vector<ClusterSummary> bad(6, cluster(kPlace, kYellow));
   bad[0].mu.x() = nan;
   bad[1].n_points = 0;
   bad[2].lambda = -1.0;
   bad[3].sigma(0, 0) = -0.5;
   bad[4].colour_probs = Eigen::VectorXd::Constant(3, 1.0 / 3.0);
+  bad[5].colour_probs[0] = std::numeric_limits<double>::infinity();
   for (const ClusterSummary& b : bad) {
     try {
       layer.process({cluster(kPlace, kYellow), b}, 2);
@@ -316,6 +317,49 @@ TEST(Decision, ConfigIsValidatedAndNamesTheField) {
   bad.max_gaussian_w2 = -1.0;
   MapStore map;
   EXPECT_THROW(DecisionLayer(bad, map), ConfigError);
+}
+
+TEST(Decision, SameInputGivesTheSameOutput) {
+  // Three frames of 15 random clusters into two fresh maps: identical decisions and landmarks.
+  const auto run = [] {
+    Rng rng(21);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    MapStore map;
+    DecisionLayer layer(DecisionConfig{}, map);
+    std::vector<std::uint64_t> ids;
+    for (int frame = 0; frame < 3; ++frame) {
+      std::vector<ClusterSummary> clusters;
+      for (int i = 0; i < 15; ++i) {
+        clusters.push_back(cluster({u(rng), u(rng), u(rng)}, i % kBins, 0.04 + 0.02 * u(rng)));
+      }
+      for (const ClusterDecision& d : layer.process(clusters, frame)) ids.push_back(d.landmark_id);
+    }
+    std::vector<float> means;
+    for (const Landmark& lm : map.all())
+      means.insert(means.end(), lm.mean.data(), lm.mean.data() + 3);
+    return std::make_pair(ids, means);
+  };
+  EXPECT_EQ(run(), run());
+}
+
+// Every field of a DecisionConfig as a number (switches as 0 / 1), in visit order.
+struct Values {
+  std::vector<double> values;
+  void operator()(const char*, double& v) { values.push_back(v); }
+  void operator()(const char*, bool& v) { values.push_back(v ? 1.0 : 0.0); }
+};
+
+TEST(Decision, DefaultYamlListsEveryFieldWithItsDefault) {
+  const std::filesystem::path repo =
+      std::filesystem::path(__FILE__).parent_path().parent_path().parent_path();
+  const YamlParamSource yaml = YamlParamSource::from_file((repo / "config/default.yaml").string());
+  EXPECT_EQ(yaml.keys(DecisionConfig::kSection), field_names(DecisionConfig{}));
+  DecisionConfig loaded, defaults;
+  load_config(yaml, loaded);
+  Values a, b;
+  loaded.visit(a);
+  defaults.visit(b);
+  EXPECT_EQ(a.values, b.values);
 }
 
 }  // namespace

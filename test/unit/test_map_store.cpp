@@ -98,9 +98,10 @@ TEST_F(MapStoreTest, ThousandLandmarksRoundTripBitExact) {
 }
 
 TEST_F(MapStoreTest, BoxQueryEqualsBruteForceOverExtents) {
-  // Independent computation: intersect the query cube with every landmark's extent box
-  // (mean +- 2 marginal sd) by hand. The R*Tree stores float boxes rounded outwards, so only
-  // landmarks clearly inside or outside (by 1e-5 m) are compared.
+  // Independent computation: intersect the query cube with every landmark's box (a new
+  // landmark's is its extent, mean +- 2 marginal sd, padded by kBoxPadding) by hand. The R*Tree
+  // stores float boxes rounded outwards, so only landmarks clearly inside or outside (by 1e-5 m)
+  // are compared.
   std::vector<Landmark> added;
   const MapStore map = random_map(2000, 2, &added);
   Rng rng(3);
@@ -113,7 +114,8 @@ TEST_F(MapStoreTest, BoxQueryEqualsBruteForceOverExtents) {
     for (const Landmark& lm : added) {
       const Eigen::Vector3d m = lm.mean.cast<double>();
       const Eigen::Vector3d half =
-          MapStore::kExtentSigmas * lm.covariance.diagonal().cast<double>().cwiseSqrt();
+          MapStore::kExtentSigmas * lm.covariance.diagonal().cast<double>().cwiseSqrt() +
+          Eigen::Vector3d::Constant(MapStore::kBoxPadding);
       const Eigen::Vector3d gap = ((m - c).cwiseAbs() - half - Eigen::Vector3d::Constant(r));
       const bool in = std::find(got.begin(), got.end(), lm.id) != got.end();
       if (gap.maxCoeff() < -1e-5) {
@@ -140,6 +142,36 @@ TEST_F(MapStoreTest, IdsContinueAfterReloadAndUpdatesPersist) {
   EXPECT_EQ(second.size(), 6u);
 }
 
+TEST_F(MapStoreTest, UpdatesKeepTheIndexAndTheFileCurrent) {
+  // A landmark dragged 1 m in 1 cm steps (each step inside the box padding, some not): after
+  // every step the spatial query at its new mean finds it; at the end the query at its old
+  // place does not; after a save and load every landmark equals the live one bit for bit.
+  std::vector<Landmark> added;
+  MapStore map = random_map(300, 12, &added);
+  Landmark lm = map.get(1);
+  const Eigen::Vector3d start = lm.mean.cast<double>();
+  for (int step = 1; step <= 100; ++step) {
+    lm.mean.x() += 0.01f;
+    lm.observations += 1;
+    map.update(lm);
+    bool found = false;
+    for (const Landmark& near : map.query_box(lm.mean.cast<double>(), 0.001)) {
+      found = found || near.id == 1;
+    }
+    ASSERT_TRUE(found) << "step " << step;
+  }
+  for (const Landmark& near : map.query_box(start, 0.001)) EXPECT_NE(near.id, 1u);
+  Landmark small = map.get(2);
+  small.observations = 7;  // no move: only the stored signature changes
+  map.update(small);
+  map.save(path("map.db"));
+  const MapStore loaded = MapStore::load(path("map.db"));
+  const std::vector<Landmark> live = map.all(), back = loaded.all();
+  ASSERT_EQ(live.size(), back.size());
+  for (std::size_t i = 0; i < live.size(); ++i) EXPECT_TRUE(bit_equal(live[i], back[i])) << i;
+  EXPECT_EQ(loaded.get(2).observations, 7u);
+}
+
 TEST_F(MapStoreTest, EmptyMapRoundTrips) {
   MapStore().save(path("empty.db"));
   const MapStore loaded = MapStore::load(path("empty.db"));
@@ -153,7 +185,7 @@ TEST_F(MapStoreTest, BadLandmarksAreRefused) {
   Rng rng(6);
   const Landmark good = test::random_landmark(rng, 10);
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  std::vector<Landmark> bad(7, good);
+  std::vector<Landmark> bad(8, good);
   bad[0].mean.x() = nan;
   bad[1].covariance(0, 0) = -1.0f;  // not PSD
   bad[2].covariance(0, 1) += 0.5f;  // not symmetric
@@ -161,6 +193,8 @@ TEST_F(MapStoreTest, BadLandmarksAreRefused) {
   bad[4].lambda = 0.0f;
   bad[5].last_seen = bad[5].first_seen - 1;
   bad[6].weight = std::numeric_limits<float>::infinity();
+  bad[7].colour_probs[0] += bad[7].colour_probs[1];  // a zero bin (infinite categorical KL)
+  bad[7].colour_probs[1] = 0.0f;
   for (const Landmark& lm : bad) EXPECT_THROW(map.add(lm), std::invalid_argument);
   EXPECT_EQ(map.size(), 0u);
   EXPECT_EQ(map.add(good), 1u);
@@ -230,6 +264,39 @@ TEST_F(MapStoreTest, CorruptRowIsRefusedNamingTheLandmark) {
   write_bytes(path("nan.db"), bytes);
   EXPECT_NE(load_error(path("nan.db")).find("landmark 1: mean is not finite"), std::string::npos)
       << load_error(path("nan.db"));
+}
+
+TEST_F(MapStoreTest, CorruptIndexIsRefused) {
+  // An R*Tree leaf entry is the rowid (8 bytes) then min_x, max_x, ... as float32, all
+  // big-endian; min_x of a new landmark is mean_x - 2 sd_x - kBoxPadding rounded down to a
+  // float. Overwrite landmark 1's min_x with 1000 m: its box no longer contains its mean (nor
+  // fits in its parent node), which the R*Tree check or the row check must report.
+  std::vector<Landmark> added;
+  random_map(50, 13, &added).save(path("map.db"));
+  const Landmark& lm = added[0];
+  const double min_x = lm.mean.x() - MapStore::kExtentSigmas * std::sqrt(lm.covariance(0, 0)) -
+                       MapStore::kBoxPadding;
+  float f = static_cast<float>(min_x);
+  if (f > min_x) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  const auto big_endian = [](float v) {
+    std::uint32_t u = 0;
+    std::memcpy(&u, &v, sizeof u);
+    std::vector<char> b(4);
+    for (int i = 0; i < 4; ++i) b[i] = static_cast<char>((u >> (24 - 8 * i)) & 0xff);
+    return b;
+  };
+  std::vector<char> pattern = {0, 0, 0, 0, 0, 0, 0, 1};
+  const std::vector<char> coordinate = big_endian(f);
+  pattern.insert(pattern.end(), coordinate.begin(), coordinate.end());
+  std::vector<char> bytes = read_bytes(path("map.db"));
+  const auto at = std::search(bytes.begin(), bytes.end(), pattern.begin(), pattern.end());
+  ASSERT_NE(at, bytes.end());
+  const std::vector<char> far = big_endian(1000.0f);
+  std::copy(far.begin(), far.end(), at + 8);
+  write_bytes(path("index.db"), bytes);
+  const std::string error = load_error(path("index.db"));
+  EXPECT_NE(error.find("map file '" + path("index.db") + "'"), std::string::npos) << error;
+  EXPECT_NE(error.find("R*Tree"), std::string::npos) << error;
 }
 
 TEST_F(MapStoreTest, InterruptedSaveLeavesThePreviousFileLoadable) {

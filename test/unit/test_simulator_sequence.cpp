@@ -216,7 +216,10 @@ TEST(SimulatorSequence, LabelsNameTheSurfaceEachPointLiesOn) {
   while (sim.next(frame)) {
     const Eigen::Isometry3d T = frame.T_map_base * sim.T_base_camera();
     for (std::size_t i = 0; i < frame.cloud.size(); ++i) {
-      if (std::isnan(frame.cloud.xyz[3 * i])) continue;
+      const bool valid = std::isfinite(frame.cloud.xyz[3 * i]);
+      ASSERT_EQ(std::isfinite(frame.cloud.xyz[3 * i + 1]), valid) << "partly NaN point";
+      ASSERT_EQ(std::isfinite(frame.cloud.xyz[3 * i + 2]), valid) << "partly NaN point";
+      if (!valid) continue;
       const Eigen::Vector3d p =
           T * Eigen::Vector3d(frame.cloud.xyz[3 * i], frame.cloud.xyz[3 * i + 1],
                               frame.cloud.xyz[3 * i + 2]);
@@ -321,7 +324,17 @@ TEST(SimulatorSequence, BadConfigurationsNameTheField) {
   for (const auto& [yaml, expected] : cases)
     EXPECT_NE(error_of(yaml).find(expected), std::string::npos)
         << yaml << " gave '" << error_of(yaml) << "'";
+  const std::pair<const char*, const char*> more[] = {
+      {"simulator: {camera_height: 2.5}", "simulator/camera_height"},
+      {"simulator: {door_width: 6}", "simulator/door_width"},
+      {"simulator: {frame_rate: 0}", "simulator/frame_rate"},
+      {"simulator: {waypoints: 3}", "simulator/waypoints"},
+  };
+  for (const auto& [yaml, expected] : more)
+    EXPECT_NE(error_of(yaml).find(expected), std::string::npos)
+        << yaml << " gave '" << error_of(yaml) << "'";
   EXPECT_EQ(error_of("simulator: {width: 16, height: 12, laps: 1}"), "");
+  EXPECT_EQ(error_of("simulator: {waypoints: [2, 2, 6, 2, 6, 4, 2, 4], width: 8, height: 6}"), "");
 }
 
 TEST(SimulatorSequence, TooManyObjectsIsAClearError) {
