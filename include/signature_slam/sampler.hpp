@@ -30,12 +30,16 @@ struct SamplerConfig {
   // m, prior mean of cluster centres. Map-frame origin: with kappa0 tiny it only matters as the
   // centre of the (very broad) new-cluster predictive.
   Eigen::Vector3d mu0 = Eigen::Vector3d::Zero();
-  // points, strength of mu0: 0.002 makes the new-cluster position predictive about 1 m wide
-  // (std ~ sqrt(Psi0 / ((nu0 - 2) kappa0))), i.e. spread over the whole scene.
+  // points, strength of mu0: 0.002 makes the new-cluster position predictive about 0.45 m wide
+  // (std ~ sqrt(Psi0 / ((nu0 - 2) kappa0))), i.e. spread over a table-top scene.
   double kappa0 = 0.002;
-  double nu0 = 10.0;  // points, > d + 1; prior mean of Sigma = Psi0 / (nu0 - 4)
-  // m^2, NIW scale: Psi0 / (nu0 - 4) = (4 cm)^2 I, a small object part at a 3 cm voxel.
-  Eigen::Matrix3d Psi0 = Eigen::Matrix3d::Identity() * 0.0096;
+  // points, > d + 1. 50 pseudo-points hold a cluster near the prior shape until it has about as
+  // many points, so that touching objects of one colour are not merged into one large Gaussian
+  // (on the mOSD object voxels at 3 cm, nu0 = 10 merged them: homogeneity 0.53 against 0.72).
+  double nu0 = 50.0;
+  // m^2, NIW scale: prior mean of Sigma Psi0 / (nu0 - 4) = (2 cm)^2 I, an object part at a
+  // 3 cm voxel.
+  Eigen::Matrix3d Psi0 = Eigen::Matrix3d::Identity() * 0.0184;
   double q0 = 0.5;  // counts, symmetric Dirichlet per colour bin (< 1: clusters of few colours)
   double a0 = 2.0;  // shape of the Gamma prior of lambda
   double b0 = 1.0;  // angle units, rate of that prior: prior mean lambda = 2 (mean angle 0.5)
