@@ -98,8 +98,9 @@ double PredictiveCache::log_predictive(const double* s, const SparseColour& c, d
   const double y1 = inv_chol_[1] * d0 + inv_chol_[2] * d1;
   const double y2 = inv_chol_[3] * d0 + inv_chol_[4] * d1 + inv_chol_[5] * d2;
   const double u = (y0 * y0 + y1 * y1 + y2 * y2) * inv_dof_;
-  // Upper bound without logarithms: log(1 + u) >= 2u / (2 + u), log(b_n + a) >= log b_n.
-  if (bound_const_ - t_power_ * 2.0 * u / (2.0 + u) + colour_max < floor) {
+  // Upper bound without logarithms: log(1 + u) >= 2u / (2 + u), log(b_n + a) >= log b_n; the
+  // test bound < floor is multiplied through by 2 + u > 0.
+  if ((bound_const_ + colour_max - floor) * (2.0 + u) < 2.0 * t_power_ * u) {
     return -std::numeric_limits<double>::infinity();
   }
   double out = t_const_ - t_power_ * std::log(1.0 + u) + lomax_const_ -

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <random>
 #include <set>
@@ -234,6 +235,106 @@ TEST(Sampler, IncrementalWeightIsTheSequentialPredictive) {
   SmcSampler sampler(cfg);
   Rng rng(1);
   EXPECT_NEAR(sampler.step(obs, rng).diag.log_evidence, expected, 1e-9);
+}
+
+// log marginal likelihood of a set of points: the chain rule over reference predictives.
+double log_marginal(const ClusterPrior& prior, const Observations& obs,
+                    const std::vector<int>& members) {
+  ClusterStats stats(obs.colour_bins());
+  double out = 0.0;
+  for (int i : members) {
+    const Eigen::Vector3d s = obs.positions.row(i).transpose();
+    const Eigen::VectorXi c = obs.colour_counts.row(i).transpose();
+    out += log_predictive(posterior(prior, stats), s, c, obs.angles[i]);
+    std::vector<std::int32_t> bins, counts;
+    for (int j = 0; j < c.size(); ++j) {
+      if (c[j] == 0) continue;
+      bins.push_back(j);
+      counts.push_back(c[j]);
+    }
+    stats.add(s, SparseColour{bins.data(), counts.data(), static_cast<int>(bins.size())},
+              obs.angles[i]);
+  }
+  return out;
+}
+
+// Canonical form of a partition: each point's label renumbered by first appearance.
+std::vector<int> canonical(const std::vector<std::int64_t>& labels) {
+  std::vector<int> out;
+  std::vector<std::int64_t> seen;
+  for (std::int64_t l : labels) {
+    const auto it = std::find(seen.begin(), seen.end(), l);
+    out.push_back(static_cast<int>(it - seen.begin()));
+    if (it == seen.end()) seen.push_back(l);
+  }
+  return out;
+}
+
+// After many Gibbs sweeps the partition of a first frame is a draw from the exact posterior
+// p(partition | x) ∝ alpha^K prod_k (n_k - 1)! p(x_k) (CRP prior x collapsed marginals),
+// enumerated here over the 15 partitions of 4 points. Frequencies within 5 binomial standard
+// errors (plus 0.005 for the finite burn-in).
+TEST(Sampler, GibbsSweepsSampleTheExactPartitionPosterior) {
+  SamplerConfig cfg;
+  cfg.L = 1;
+  cfg.S = 25;
+  cfg.threads = 1;
+  cfg.alpha = 1.0;
+  // A prior that spreads the posterior over many partitions (so that the test has power).
+  cfg.mu0 = Eigen::Vector3d(0.04, 0.0, 1.0);
+  cfg.kappa0 = 0.5;
+  cfg.nu0 = 6.0;
+  cfg.Psi0 = Eigen::Matrix3d::Identity() * 0.0008;
+  Observations obs;
+  obs.positions.resize(4, 3);
+  obs.positions << 0.0, 0.0, 1.0, 0.02, 0.01, 1.0, 0.05, 0.0, 1.02, 0.08, -0.02, 1.0;
+  obs.angles = Eigen::Vector4d(0.2, 0.4, 0.3, 0.9);
+  obs.colour_counts.resize(4, 2);
+  obs.colour_counts << 2, 0, 1, 1, 0, 2, 0, 2;
+  obs.colour_k = 2;
+  const ClusterPrior prior = cfg.prior();
+  // All partitions of {0, 1, 2, 3} as restricted growth strings.
+  std::map<std::vector<int>, double> exact;
+  double total = 0.0;
+  for (int code = 0; code < 256; ++code) {
+    std::vector<int> labels = {0, (code >> 0) & 3, (code >> 2) & 3, (code >> 4) & 3};
+    if ((code >> 6) != 0) continue;
+    bool valid = true;
+    int top = 0;
+    for (int i = 1; i < 4; ++i) {
+      valid = valid && labels[i] <= top + 1;
+      top = std::max(top, labels[i]);
+    }
+    if (!valid) continue;
+    double log_p = 0.0;
+    for (int k = 0; k <= top; ++k) {
+      std::vector<int> members;
+      for (int i = 0; i < 4; ++i)
+        if (labels[i] == k) members.push_back(i);
+      log_p += std::log(cfg.alpha) + std::lgamma(static_cast<double>(members.size())) +
+               log_marginal(prior, obs, members);
+    }
+    exact[labels] = std::exp(log_p);
+    total += std::exp(log_p);
+  }
+  ASSERT_EQ(exact.size(), 15u);
+  double largest = 0.0;
+  for (const auto& entry : exact) largest = std::max(largest, entry.second / total);
+  ASSERT_LT(largest, 0.5);  // mass spread over several partitions
+  std::map<std::vector<int>, int> counts;
+  const int runs = 3000;
+  Rng rng(77);
+  for (int r = 0; r < runs; ++r) {
+    SmcSampler sampler(cfg);
+    const FrameResult res = sampler.step(obs, rng);
+    ++counts[canonical(predicted_labels(res, 4))];
+  }
+  for (const auto& [labels, p] : exact) {
+    const double prob = p / total;
+    const double freq = static_cast<double>(counts[labels]) / runs;
+    EXPECT_NEAR(freq, prob, 5.0 * std::sqrt(prob * (1.0 - prob) / runs) + 0.005)
+        << "partition " << labels[0] << labels[1] << labels[2] << labels[3];
+  }
 }
 
 TEST(Sampler, SameSeedSameOutputWhateverTheThreads) {
