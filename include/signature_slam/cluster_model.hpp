@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -182,5 +183,31 @@ class PredictiveCache {
   double lomax_power_ = 1.0;  // a_n + 1
   double bound_const_ = 0.0;  // t_const + Lomax at a = 0: the value's bound without the t decay
 };
+
+// Inline: it is evaluated O(L S N K) times per frame (MODEL.md section 2, "Cost").
+inline double PredictiveCache::log_predictive(const double* s, const SparseColour& c, double a,
+                                              const std::vector<std::int32_t>& colour,
+                                              const PredictiveTables& tables, double floor,
+                                              double colour_max) const {
+  const double d0 = s[0] - loc_[0];
+  const double d1 = s[1] - loc_[1];
+  const double d2 = s[2] - loc_[2];
+  const double y0 = inv_chol_[0] * d0;
+  const double y1 = inv_chol_[1] * d0 + inv_chol_[2] * d1;
+  const double y2 = inv_chol_[3] * d0 + inv_chol_[4] * d1 + inv_chol_[5] * d2;
+  const double u = (y0 * y0 + y1 * y1 + y2 * y2) * inv_dof_;
+  // Upper bound without logarithms: log(1 + u) >= 2u / (2 + u), log(b_n + a) >= log b_n; the
+  // test bound < floor is multiplied through by 2 + u > 0.
+  if ((bound_const_ + colour_max - floor) * (2.0 + u) < 2.0 * t_power_ * u) {
+    return -std::numeric_limits<double>::infinity();
+  }
+  double out = t_const_ - t_power_ * std::log(1.0 + u) + lomax_const_ -
+               lomax_power_ * std::log(lomax_rate_ + a) + colour_const_;
+  for (int i = 0; i < c.nonzero; ++i) {
+    const auto have = static_cast<std::size_t>(colour[static_cast<std::size_t>(c.bins[i])]);
+    out += tables.per_bin[have + static_cast<std::size_t>(c.counts[i])] - tables.per_bin[have];
+  }
+  return out;
+}
 
 }  // namespace signature_slam
