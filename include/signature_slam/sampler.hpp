@@ -108,8 +108,9 @@ class SmcSampler {
   SmcSampler& operator=(SmcSampler&&) noexcept;
 
   /// One frame. Throws std::invalid_argument naming the problem for malformed observations
-  /// (NaN or infinite values, negative angles or counts, inconsistent sizes, rows not summing to
-  /// colour_k). An empty frame only ages the clusters (deletion, transition) and returns none.
+  /// (NaN or infinite values, positions beyond 10 km, angles < 0 or > 1e6, negative counts,
+  /// inconsistent sizes, rows not summing to colour_k, colour_k > 1000), before any state
+  /// changes. An empty frame only ages the clusters (deletion, transition) and returns none.
   FrameResult step(const Observations& obs, Rng& rng);
 
   const SamplerConfig& config() const;

@@ -9,6 +9,10 @@ namespace signature_slam::detail {
 
 namespace {
 
+constexpr double kMaxCoordinate = 1e4;  // m
+constexpr double kMaxAngle = 1e6;       // angle sums stay finite
+constexpr int kMaxColourK = 1000;       // counts per colour signature
+
 void refuse(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("SmcSampler::step: observations: " + what);
 }
@@ -19,6 +23,7 @@ void check_colour(const Observations& obs) {
                                             std::to_string(obs.colour_counts.rows()) +
                                             " rows for " + std::to_string(n) + " points");
   refuse(obs.colour_k > 0, "colour_k must be > 0 when colour_counts is given");
+  refuse(obs.colour_k <= kMaxColourK, "colour_k must be <= 1000 (lgamma tables grow with it)");
   for (Eigen::Index i = 0; i < n; ++i) {
     refuse(obs.colour_counts.row(i).minCoeff() >= 0,
            "negative colour count at point " + std::to_string(i));
@@ -33,10 +38,14 @@ void check_colour(const Observations& obs) {
 void check_observations(const Observations& obs) {
   const auto n = static_cast<Eigen::Index>(obs.size());
   refuse(obs.positions.allFinite(), "positions contain NaN or infinite values");
+  // Squared Mahalanobis distances of points 1e4 m away stay far from overflow.
+  refuse(n == 0 || obs.positions.cwiseAbs().maxCoeff() <= kMaxCoordinate,
+         "positions must be within 10 km of the map origin");
   refuse(obs.angles.size() == n, "angles has " + std::to_string(obs.angles.size()) +
                                      " entries for " + std::to_string(n) + " points");
   refuse(obs.angles.allFinite(), "angles contain NaN or infinite values");
   refuse(n == 0 || obs.angles.minCoeff() >= 0.0, "angles must be >= 0");
+  refuse(n == 0 || obs.angles.maxCoeff() <= kMaxAngle, "angles must be <= 1e6");
   if (obs.has_colour()) check_colour(obs);
 }
 

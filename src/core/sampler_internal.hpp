@@ -38,7 +38,7 @@ void prepare_frame(const Observations& obs, const SamplerConfig& config, Predict
 
 struct Cluster {
   std::uint64_t id = 0;  // 0 until the sampler numbers it after the frame of its birth
-  int m = 0;             // points, size remembered from earlier frames (after deletion)
+  std::int64_t m = 0;    // points, size remembered from earlier frames (after deletion)
   int n_frame = 0;       // points of the current frame
   double log_urn = 0.0;  // log(m + n_frame)
   bool alive = true;

@@ -152,7 +152,7 @@ void age_particle(Particle& p, const SamplerConfig& config, const ClusterPrior& 
                   int colour_bins, int colour_k, Rng& rng) {
   for (Cluster& cl : p.clusters) {
     cl.n_frame = 0;
-    cl.m -= std::binomial_distribution<int>(cl.m, config.rho)(rng);
+    cl.m -= std::binomial_distribution<std::int64_t>(cl.m, config.rho)(rng);
     cl.alive = cl.m > 0;
     if (cl.alive) cl.stats = transition(cl.stats, prior, config.M, colour_bins, colour_k, rng);
   }
