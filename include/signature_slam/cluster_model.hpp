@@ -197,16 +197,23 @@ inline double PredictiveCache::log_predictive(const double* s, const SparseColou
   const double y2 = inv_chol_[3] * d0 + inv_chol_[4] * d1 + inv_chol_[5] * d2;
   const double u = (y0 * y0 + y1 * y1 + y2 * y2) * inv_dof_;
   // Upper bound without logarithms: log(1 + u) >= 2u / (2 + u), log(b_n + a) >= log b_n; the
-  // test bound < floor is multiplied through by 2 + u > 0.
-  if ((bound_const_ + colour_max - floor) * (2.0 + u) < 2.0 * t_power_ * u) {
+  // test bound < floor is multiplied through by 2 + u > 0. First with the colour term's bound,
+  // then with the colour term itself (table look-ups only).
+  const double decay = 2.0 * t_power_ * u;
+  if ((bound_const_ + colour_max - floor) * (2.0 + u) < decay) {
     return -std::numeric_limits<double>::infinity();
   }
-  double out = t_const_ - t_power_ * std::log(1.0 + u) + lomax_const_ -
-               lomax_power_ * std::log(lomax_rate_ + a) + colour_const_;
+  double colour_term = colour_const_;
   for (int i = 0; i < c.nonzero; ++i) {
     const auto have = static_cast<std::size_t>(colour[static_cast<std::size_t>(c.bins[i])]);
-    out += tables.per_bin[have + static_cast<std::size_t>(c.counts[i])] - tables.per_bin[have];
+    colour_term +=
+        tables.per_bin[have + static_cast<std::size_t>(c.counts[i])] - tables.per_bin[have];
   }
+  if ((bound_const_ + colour_term - floor) * (2.0 + u) < decay) {
+    return -std::numeric_limits<double>::infinity();
+  }
+  const double out = t_const_ - t_power_ * std::log(1.0 + u) + lomax_const_ -
+                     lomax_power_ * std::log(lomax_rate_ + a) + colour_term;
   return out;
 }
 
