@@ -111,10 +111,27 @@ TEST(Sampler, SeparatesClustersOverlappingInSpaceByColourAndAngle) {
   EXPECT_GE(clustering_scores(scene.truth, predicted_labels(r, scene.obs.size())).ari, 0.95);
 }
 
-TEST(Sampler, OverlappingClustersWithoutColourAreMergedNotSplitAtRandom) {
-  // Two overlapping Gaussians 1.5 sd apart, no colour, equal angles: the model cannot resolve
-  // each point, but every output cluster must be mostly one source (homogeneity >= 0.5) or the
-  // pair must be one cluster; no fragmentation into many small clusters.
+TEST(Sampler, OverlappingClustersWithoutColourResolvedByPosition) {
+  // Two Gaussians of sd 3 cm whose centres are 4 sd apart, no colour, equal angle rates: their
+  // tails overlap. The Bayes classifier errs on e = Phi(-2) = 2.3 % of the points, which gives an
+  // ARI of about (1 - 2e)^2 = 0.91 for two equal clusters; the sampler must find the two
+  // clusters and come within 0.1 of that.
+  const std::vector<TrueCluster> truth = {{{0.0, 0.0, 1.0}, 0.03, peaked(0), 2.0},
+                                          {{0.12, 0.0, 1.0}, 0.03, peaked(0), 2.0}};
+  Rng data_rng(3);
+  const Scene scene = draw_scene(truth, 300, data_rng, false);
+  SmcSampler sampler{SamplerConfig{}};
+  Rng rng(5);
+  const FrameResult r = sampler.step(scene.obs, rng);
+  EXPECT_EQ(r.clusters.size(), 2u);
+  EXPECT_GE(clustering_scores(scene.truth, predicted_labels(r, scene.obs.size())).ari, 0.81);
+  for (const ClusterSummary& c : r.clusters) EXPECT_EQ(c.colour_probs.size(), 0);
+}
+
+TEST(Sampler, HeavilyOverlappingClustersAreNotFragmented) {
+  // Centres 1.5 sd apart: the pair is close to one Gaussian. Whether it is one or two clusters,
+  // it must not be shattered into many: at most two clusters of 30 points or more, holding at
+  // least 97 % of the points (a tail point may open a cluster of its own, as the DP allows).
   const std::vector<TrueCluster> truth = {{{0.0, 0.0, 1.0}, 0.04, peaked(0), 2.0},
                                           {{0.06, 0.0, 1.0}, 0.04, peaked(0), 2.0}};
   Rng data_rng(3);
@@ -122,9 +139,16 @@ TEST(Sampler, OverlappingClustersWithoutColourAreMergedNotSplitAtRandom) {
   SmcSampler sampler{SamplerConfig{}};
   Rng rng(5);
   const FrameResult r = sampler.step(scene.obs, rng);
-  EXPECT_LE(r.clusters.size(), 3u);
-  EXPECT_GE(r.clusters.size(), 1u);
-  for (const ClusterSummary& c : r.clusters) EXPECT_TRUE(c.colour_probs.size() == 0);
+  std::size_t big = 0;
+  std::size_t in_big = 0;
+  for (const ClusterSummary& c : r.clusters) {
+    if (c.n_points < 30) continue;
+    ++big;
+    in_big += c.n_points;
+  }
+  EXPECT_GE(big, 1u);
+  EXPECT_LE(big, 2u);
+  EXPECT_GE(static_cast<double>(in_big), 0.97 * static_cast<double>(scene.obs.size()));
 }
 
 TEST(Sampler, ClusterThatStopsReceivingPointsDiesAndItsIdIsNotReused) {
