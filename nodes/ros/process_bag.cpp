@@ -56,7 +56,7 @@ Options read_options(const cli::Args& args) {
 
 std::string topics_of(const rosbag::Bag& bag) {
   std::string out;
-  const rosbag::View all(bag);
+  rosbag::View all(bag);
   for (const rosbag::ConnectionInfo* c : all.getConnections()) {
     if (out.find(c->topic + " ") == std::string::npos) out += c->topic + " (" + c->datatype + ") ";
   }
@@ -65,7 +65,7 @@ std::string topics_of(const rosbag::Bag& bag) {
 
 // Every transform of the bag, for lookups at any stamp of the recording.
 std::unique_ptr<tf2::BufferCore> read_tf(const rosbag::Bag& bag) {
-  const rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static"}));
+  rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static"}));
   const ros::Duration length = view.getEndTime() - view.getBeginTime();
   auto buffer = std::make_unique<tf2::BufferCore>(length + ros::Duration(10.0));
   for (const rosbag::MessageInstance& m : view) {
@@ -89,7 +89,7 @@ void progress(std::size_t done, std::size_t total, double seconds, std::size_t l
 
 void run_bag(const rosbag::Bag& bag, const std::string& topic, ros_glue::SlamDriver& driver) {
   const auto tf = read_tf(bag);
-  const rosbag::View view(bag, rosbag::TopicQuery(topic));
+  rosbag::View view(bag, rosbag::TopicQuery(topic));
   const Stopwatch clock;
   std::size_t done = 0;
   for (const rosbag::MessageInstance& m : view) {

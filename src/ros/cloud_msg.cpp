@@ -62,6 +62,17 @@ const PointField* colour_field(const sensor_msgs::PointCloud2& msg) {
   return field;
 }
 
+// Appends a UINT32 "label" field after the existing ones (the ground-truth object of a point).
+void add_label_field(sensor_msgs::PointCloud2& msg) {
+  sensor_msgs::PointField field;
+  field.name = "label";
+  field.offset = msg.point_step;
+  field.datatype = PointField::UINT32;
+  field.count = 1;
+  msg.fields.push_back(field);
+  msg.point_step += 4;
+}
+
 }  // namespace
 
 RawCloud from_message(const sensor_msgs::PointCloud2& msg) {
@@ -69,6 +80,8 @@ RawCloud from_message(const sensor_msgs::PointCloud2& msg) {
   const std::uint32_t offsets[3] = {float_field(msg, "x").offset, float_field(msg, "y").offset,
                                     float_field(msg, "z").offset};
   const PointField* rgb = colour_field(msg);
+  const PointField* label = find_field(msg, "label");
+  if (label != nullptr && label->datatype != PointField::UINT32) label = nullptr;
   RawCloud cloud;
   cloud.width = msg.width;
   cloud.height = msg.height;
@@ -77,6 +90,7 @@ RawCloud from_message(const sensor_msgs::PointCloud2& msg) {
   const std::size_t n = std::size_t{msg.width} * msg.height;
   cloud.xyz.resize(3 * n);
   if (rgb != nullptr) cloud.rgb.resize(3 * n);
+  if (label != nullptr) cloud.labels.resize(n);
   for (std::uint32_t row = 0; row < msg.height; ++row) {
     for (std::uint32_t col = 0; col < msg.width; ++col) {
       const std::size_t i = std::size_t{row} * msg.width + col;
@@ -84,6 +98,8 @@ RawCloud from_message(const sensor_msgs::PointCloud2& msg) {
           &msg.data[std::size_t{row} * msg.row_step + std::size_t{col} * msg.point_step];
       for (int axis = 0; axis < 3; ++axis)
         std::memcpy(&cloud.xyz[3 * i + axis], point + offsets[axis], sizeof(float));
+      if (label != nullptr)
+        std::memcpy(&cloud.labels[i], point + label->offset, sizeof(std::uint32_t));
       if (rgb == nullptr) continue;
       std::uint32_t packed = 0;
       std::memcpy(&packed, point + rgb->offset, sizeof(packed));
@@ -142,7 +158,8 @@ RawCloud from_images(const sensor_msgs::Image& depth, const sensor_msgs::Image* 
 
 sensor_msgs::PointCloud2 to_message(const RawCloud& cloud) {
   if (std::size_t{cloud.width} * cloud.height != cloud.size() ||
-      (cloud.has_colour() && cloud.rgb.size() != cloud.xyz.size())) {
+      (cloud.has_colour() && cloud.rgb.size() != cloud.xyz.size()) ||
+      (!cloud.labels.empty() && cloud.labels.size() != cloud.size())) {
     throw std::invalid_argument("RawCloud: width x height or rgb size disagrees with its points");
   }
   sensor_msgs::PointCloud2 msg;
@@ -154,6 +171,7 @@ sensor_msgs::PointCloud2 to_message(const RawCloud& cloud) {
   } else {
     modifier.setPointCloud2FieldsByString(1, "xyz");
   }
+  if (!cloud.labels.empty()) add_label_field(msg);
   modifier.resize(cloud.size());
   msg.width = cloud.width;
   msg.height = cloud.height;
@@ -164,6 +182,10 @@ sensor_msgs::PointCloud2 to_message(const RawCloud& cloud) {
     x[0] = cloud.xyz[3 * i];
     x[1] = cloud.xyz[3 * i + 1];
     x[2] = cloud.xyz[3 * i + 2];
+  }
+  if (!cloud.labels.empty()) {
+    sensor_msgs::PointCloud2Iterator<std::uint32_t> label(msg, "label");
+    for (std::size_t i = 0; i < cloud.size(); ++i, ++label) *label = cloud.labels[i];
   }
   if (!cloud.has_colour()) return msg;
   sensor_msgs::PointCloud2Iterator<std::uint8_t> rgb(msg, "rgb");  // bytes b, g, r, a

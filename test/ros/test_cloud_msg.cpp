@@ -46,6 +46,16 @@ TEST(CloudMsg, RoundTripKeepsPointsColourAndHeader) {
   }
 }
 
+TEST(CloudMsg, LabelsRoundTrip) {
+  RawCloud in = small_cloud(true);
+  in.labels = {0, 1, 2, 3, 40, 5};
+  const sensor_msgs::PointCloud2 msg = to_message(in);
+  EXPECT_EQ(msg.fields.back().name, "label");
+  EXPECT_EQ(from_message(msg).labels, in.labels);
+  in.labels.pop_back();
+  EXPECT_THROW(to_message(in), std::invalid_argument);
+}
+
 TEST(CloudMsg, ReadsDriverRgbaUint32Layout) {
   // The openni driver's layout: x y z at 0/4/8, padding, rgba UINT32 at 16, point_step 32.
   sensor_msgs::PointCloud2 msg;

@@ -11,7 +11,8 @@
 namespace signature_slam::ros_glue {
 
 /// A PointCloud2 with FLOAT32 x, y, z and optionally a packed `rgb` or `rgba` field (FLOAT32 or
-/// UINT32, 0x00RRGGBB as the openni/freenect drivers publish). Organisation is kept.
+/// UINT32, 0x00RRGGBB as the openni/freenect drivers publish) and a UINT32 `label` (ground truth
+/// of simulated bags). Organisation is kept.
 RawCloud from_message(const sensor_msgs::PointCloud2& msg);
 
 /// A registered depth image (`32FC1` metres or `16UC1` millimetres) and an optional colour image
@@ -19,7 +20,8 @@ RawCloud from_message(const sensor_msgs::PointCloud2& msg);
 RawCloud from_images(const sensor_msgs::Image& depth, const sensor_msgs::Image* colour,
                      const sensor_msgs::CameraInfo& info);
 
-/// The cloud as x, y, z (+ packed rgb when it has colour) FLOAT32 fields, dense = false.
+/// The cloud as x, y, z (+ packed rgb when it has colour, + UINT32 label when it has labels)
+/// fields, dense = false.
 sensor_msgs::PointCloud2 to_message(const RawCloud& cloud);
 
 }  // namespace signature_slam::ros_glue
