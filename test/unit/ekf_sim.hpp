@@ -85,7 +85,7 @@ struct SimFrame {
 struct SimRun {
   std::vector<SimFrame> frames;
   EkfCounters counters;
-  double min_eigenvalue = 0.0;  // of the final joint covariance, relative to its largest
+  double min_eigenvalue = 0.0;  // of the final joint covariance / its largest (when checked)
 };
 
 /// Runs the simulated loop; `check_psd_every` > 0 also checks the joint covariance that often.
@@ -147,9 +147,11 @@ inline SimRun run_sim(const SimWorld& w, const EkfConfig& cfg, std::uint64_t see
       EXPECT_GE(ev.minCoeff(), -1e-9 * ev.maxCoeff()) << "frame " << k;
     }
   }
-  const Eigen::MatrixXd P = ekf.covariance();
-  const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(P).eigenvalues();
-  run.min_eigenvalue = ev.minCoeff() / ev.maxCoeff();
+  if (check_psd_every > 0) {
+    const Eigen::VectorXd ev =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(ekf.covariance()).eigenvalues();
+    run.min_eigenvalue = ev.minCoeff() / ev.maxCoeff();
+  }
   run.counters = ekf.counters();
   return run;
 }

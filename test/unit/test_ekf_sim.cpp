@@ -1,6 +1,6 @@
 // EKF-SLAM on the simulated loop (ekf_sim.hpp), ground truth known: NEES consistency over 100
 // seeded runs, accuracy against dead reckoning, loop closure, PSD covariance, for both pose
-// models.
+// models (the PSD check of the joint covariance in its own test).
 #include <gtest/gtest.h>
 
 #include "ekf_sim.hpp"
@@ -16,7 +16,6 @@ struct Summary {
   double final_dr_error = 0.0;    // m, mean over runs
   double before_closure = 0.0;    // m, mean error on the frame before the first re-observation
   double after_closure = 0.0;     // m, mean error a few frames after it
-  double min_eigenvalue = 1.0;
   std::size_t gated = 0;
 };
 
@@ -43,7 +42,6 @@ Summary simulate(const SimWorld& w, const EkfConfig& cfg) {
     const SimFrame& after = run.frames[closure + 5];
     s.before_closure += position_error(before.estimate, before.truth) / kRuns;
     s.after_closure += position_error(after.estimate, after.truth) / kRuns;
-    s.min_eigenvalue = std::min(s.min_eigenvalue, run.min_eigenvalue);
     s.gated += run.counters.gated;
   }
   return s;
@@ -71,7 +69,6 @@ void expect_slam_behaviour(const Summary& s) {
   EXPECT_LE(s.final_error, 0.5 * s.final_dr_error)
       << "EKF " << s.final_error << " m, dead reckoning " << s.final_dr_error << " m";
   EXPECT_LT(s.after_closure, s.before_closure) << "loop closure does not pull the pose back";
-  EXPECT_GE(s.min_eigenvalue, -1e-9);
 }
 
 TEST(EkfSim, PlanarLoopIsConsistentAndClosesTheLoop) {
