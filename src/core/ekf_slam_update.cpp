@@ -37,6 +37,8 @@ std::optional<EkfSlam::Prepared> EkfSlam::prepare(const LandmarkMeasurement& m) 
     p.z = m.position;
     p.R = ekf::measurement_noise(config_, m.covariance, m.n_points, depth);
   }
+  // Finite input can still overflow (a depth of 1e160 m squares to infinity).
+  if (!p.z.allFinite() || !p.R.allFinite()) return std::nullopt;
   return p;
 }
 

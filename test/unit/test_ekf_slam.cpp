@@ -256,8 +256,10 @@ TEST(EkfSlam, BadMeasurementsAreRejectedCountedAndLeaveTheState) {
   const FrameResult again = ekf.add_landmarks(3 * kSecond, {base_measurement(2, {1.0, 0.0, 0.0})});
   EXPECT_EQ(again.outcomes.at(0).status, MeasurementStatus::kDuplicate);
   bad[0].landmark_id = 50;
-  const FrameResult bad_new = ekf.add_landmarks(3 * kSecond, {bad[0]});
+  const LandmarkMeasurement overflowing = base_measurement(51, {1.0, 0.0, 1e160});  // depth^2 = inf
+  const FrameResult bad_new = ekf.add_landmarks(3 * kSecond, {bad[0], overflowing});
   EXPECT_EQ(bad_new.outcomes.at(0).status, MeasurementStatus::kInvalid);
+  EXPECT_EQ(bad_new.outcomes.at(1).status, MeasurementStatus::kInvalid);
   before.expect_same(ekf);
   EXPECT_THROW(ekf.landmark_position(99), std::out_of_range);
 }
