@@ -169,6 +169,9 @@ class EkfSlam {
   std::optional<Prepared> prepare(const LandmarkMeasurement& m) const;
   void check_stamp(StampNs stamp, const char* what) const;
   MeasurementOutcome update_one(const LandmarkMeasurement& m, StampNs stamp);
+  void correct(const Eigen::MatrixXd& M, const Eigen::Matrix3d& S, const Eigen::MatrixXd& K,
+               const Eigen::Vector3d& nu);
+  std::optional<std::size_t> least_recently_seen_before(StampNs stamp) const;
   MeasurementOutcome insert(const LandmarkMeasurement& m, StampNs stamp, MeasurementStatus ok,
                             FrameResult& result);
   void insert_prepared(std::uint64_t id, const Prepared& p, StampNs stamp);

@@ -1,5 +1,6 @@
 // EkfSlam: construction, prediction (MODEL.md section 7), accessors and the storage of the joint
 // covariance (its lower triangle only, so that every update keeps it exactly symmetric).
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 

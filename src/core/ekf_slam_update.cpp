@@ -3,6 +3,7 @@
 // are non-zero, so one update costs O(n^2) for n state entries, not O(n^3).
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 
 #include "signature_slam/ekf.hpp"
 #include "signature_slam/ekf_models.hpp"
@@ -100,8 +101,14 @@ MeasurementOutcome EkfSlam::update_one(const LandmarkMeasurement& m, StampNs sta
     outcome.status = MeasurementStatus::kGated;
     return outcome;
   }
-  const Eigen::MatrixXd K = llt.solve(M.transpose()).transpose();
-  const Eigen::VectorXd dx = K * nu;
+  correct(M, S, llt.solve(M.transpose()).transpose(), nu);
+  last_seen_[slot] = stamp;
+  outcome.status = MeasurementStatus::kAccepted;
+  return outcome;
+}
+
+void EkfSlam::correct(const Eigen::MatrixXd& M, const Eigen::Matrix3d& S, const Eigen::MatrixXd& K,
+                      const Eigen::Vector3d& nu) {
   // Joseph form (I - K H) P (I - K H)^T + K R K^T = P - K M^T - M K^T + K S K^T, written as the
   // symmetric rank-6 update P - (K N^T + N K^T) with N = M - K S / 2, on the lower triangle.
   const Eigen::MatrixXd N = M - 0.5 * K * S;
@@ -110,13 +117,19 @@ MeasurementOutcome EkfSlam::update_one(const LandmarkMeasurement& m, StampNs sta
   A << K, N;
   B << N, K;
   P_.topLeftCorner(dim_, dim_).triangularView<Eigen::Lower>() -= A * B.transpose();
-  T_map_base_ = ekf::retract(model_, T_map_base_, dx.head(p));
+  const Eigen::VectorXd dx = K * nu;
+  T_map_base_ = ekf::retract(model_, T_map_base_, dx.head(pose_dim_));
   for (std::size_t i = 0; i < positions_.size(); ++i) {
-    positions_[i] += dx.segment<3>(p + 3 * static_cast<Eigen::Index>(i));
+    positions_[i] += dx.segment<3>(pose_dim_ + 3 * static_cast<Eigen::Index>(i));
   }
-  last_seen_[slot] = stamp;
-  outcome.status = MeasurementStatus::kAccepted;
-  return outcome;
+}
+
+std::optional<std::size_t> EkfSlam::least_recently_seen_before(StampNs stamp) const {
+  std::optional<std::size_t> oldest;
+  for (std::size_t i = 0; i < last_seen_.size(); ++i) {
+    if (last_seen_[i] < stamp && (!oldest || last_seen_[i] < last_seen_[*oldest])) oldest = i;
+  }
+  return oldest;
 }
 
 MeasurementOutcome EkfSlam::insert(const LandmarkMeasurement& m, StampNs stamp,
@@ -125,17 +138,12 @@ MeasurementOutcome EkfSlam::insert(const LandmarkMeasurement& m, StampNs stamp,
   const std::optional<Prepared> prep = prepare(m);
   if (!prep) return outcome;
   if (slots_.size() >= static_cast<std::size_t>(config_.max_active_landmarks)) {
-    std::size_t oldest = slot_ids_.size();
-    for (std::size_t i = 0; i < last_seen_.size(); ++i) {
-      if (last_seen_[i] < stamp &&
-          (oldest == slot_ids_.size() || last_seen_[i] < last_seen_[oldest]))
-        oldest = i;
-    }
-    if (oldest == slot_ids_.size()) {
+    const std::optional<std::size_t> oldest = least_recently_seen_before(stamp);
+    if (!oldest) {
       outcome.status = MeasurementStatus::kStateFull;
       return outcome;
     }
-    evict_slot(oldest, result);
+    evict_slot(*oldest, result);
   }
   insert_prepared(m.landmark_id, *prep, stamp);
   outcome.status = ok;

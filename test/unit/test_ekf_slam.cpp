@@ -1,12 +1,12 @@
-// EkfSlam: updates against closed forms and against a dense reference EKF, gating, bad input
-// (the state is unchanged after each), landmark cap and eviction.
+// EkfSlam: configuration, updates against closed forms and against a dense reference EKF,
+// measurement frames, gating, bad input (the state is unchanged after each).
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
-#include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "ekf_fixtures.hpp"
 #include "signature_slam/ekf.hpp"
 #include "signature_slam/ekf_models.hpp"
 #include "signature_slam/yaml_params.hpp"
@@ -14,47 +14,10 @@
 namespace signature_slam {
 namespace {
 
-constexpr StampNs kSecond = 1'000'000'000;
-
-LandmarkMeasurement base_measurement(std::uint64_t id, const Eigen::Vector3d& z) {
-  LandmarkMeasurement m;
-  m.landmark_id = id;
-  m.position = z;
-  m.covariance = Eigen::Vector3d(0.02, 0.03, 0.01).asDiagonal();
-  m.n_points = 50;
-  m.frame = MeasurementFrame::kBase;
-  return m;
-}
-
-// A filter with a correlated state: moved, three landmarks added and re-observed.
-EkfSlam correlated_filter(const EkfConfig& cfg) {
-  EkfSlam ekf(cfg);
-  ekf.add_landmarks(0, {base_measurement(1, {2.0, 0.5, 0.3}), base_measurement(2, {3.0, -1.0, 0.6}),
-                        base_measurement(3, {1.5, 1.2, 0.2})});
-  ekf.predict(ekf::planar_pose(0.4, 0.1, 0.2), kSecond);
-  ekf.update(kSecond, {base_measurement(1, ekf::observe(ekf.T_map_base(), {2.02, 0.49, 0.3}))});
-  ekf.predict(ekf::planar_pose(0.3, -0.05, -0.1), 2 * kSecond);
-  return ekf;
-}
-
-struct Snapshot {
-  Eigen::Isometry3d T;
-  Eigen::MatrixXd P;
-  std::vector<std::uint64_t> ids;
-  std::vector<Eigen::Vector3d> positions;
-
-  explicit Snapshot(const EkfSlam& e)
-      : T(e.T_map_base()), P(e.covariance()), ids(e.landmark_ids()) {
-    for (std::uint64_t id : ids) positions.push_back(e.landmark_position(id));
-  }
-  void expect_same(const EkfSlam& e) const {
-    EXPECT_TRUE(e.T_map_base().isApprox(T, 0.0));
-    EXPECT_EQ(e.covariance(), P);
-    ASSERT_EQ(e.landmark_ids(), ids);
-    for (std::size_t i = 0; i < ids.size(); ++i)
-      EXPECT_EQ(e.landmark_position(ids[i]), positions[i]);
-  }
-};
+using test::base_measurement;
+using test::correlated_filter;
+using test::kSecond;
+using test::Snapshot;
 
 TEST(EkfSlam, ConfigIsValidatedAtConstruction) {
   const auto error_of = [](EkfConfig cfg) -> std::string {
@@ -262,75 +225,6 @@ TEST(EkfSlam, BadMeasurementsAreRejectedCountedAndLeaveTheState) {
   EXPECT_EQ(bad_new.outcomes.at(1).status, MeasurementStatus::kInvalid);
   before.expect_same(ekf);
   EXPECT_THROW(ekf.landmark_position(99), std::out_of_range);
-}
-
-TEST(EkfSlam, LongUnseenLandmarksLeaveAndReEnterByTheSameId) {
-  EkfConfig cfg;
-  cfg.eviction_age_s = 5.0;
-  EkfSlam ekf(cfg);
-  ekf.add_landmarks(0,
-                    {base_measurement(1, {2.0, 0.5, 0.3}), base_measurement(2, {3.0, -1.0, 0.6})});
-  FrameResult r;
-  for (int k = 1; k <= 5; ++k) {
-    ekf.predict(Eigen::Isometry3d::Identity(), k * kSecond);
-    r = ekf.update(k * kSecond, {base_measurement(2, {3.0, -1.0, 0.6})});
-    EXPECT_TRUE(r.evicted.empty()) << k;  // landmark 1 unseen for 5 s, not more
-  }
-  ekf.predict(Eigen::Isometry3d::Identity(), 5 * kSecond + 1);
-  r = ekf.update(5 * kSecond + 1, {base_measurement(2, {3.0, -1.0, 0.6})});
-  ASSERT_EQ(r.evicted, std::vector<std::uint64_t>{1});
-  EXPECT_FALSE(ekf.has_landmark(1));
-  EXPECT_EQ(ekf.state_dimension(), 3 + 3);
-  r = ekf.update(7 * kSecond, {base_measurement(1, {2.0, 0.5, 0.3})});
-  EXPECT_EQ(r.outcomes.at(0).status, MeasurementStatus::kReinserted);
-  EXPECT_TRUE(ekf.has_landmark(1));
-  EXPECT_EQ(ekf.counters().evicted, 1u);
-  EXPECT_EQ(ekf.counters().reinserted, 1u);
-}
-
-// The 3 x 3 block of P between landmarks a and b, the landmarks ordered as `ids`.
-Eigen::Matrix3d block_of(const Eigen::MatrixXd& P, const std::vector<std::uint64_t>& ids,
-                         std::uint64_t a, std::uint64_t b) {
-  const auto slot = [&](std::uint64_t id) {
-    return 3 + 3 * static_cast<Eigen::Index>(std::find(ids.begin(), ids.end(), id) - ids.begin());
-  };
-  return P.block<3, 3>(slot(a), slot(b));
-}
-
-LandmarkMeasurement predicted(const EkfSlam& ekf, std::uint64_t id) {
-  return base_measurement(id, ekf::observe(ekf.T_map_base(), ekf.landmark_position(id)));
-}
-
-// At the cap the least recently seen landmark leaves; the rest of the joint covariance is kept
-// exactly (the last slot moves into the freed one).
-TEST(EkfSlam, CapEvictsTheLeastRecentlySeenAndKeepsTheRest) {
-  EkfConfig cfg;
-  cfg.max_active_landmarks = 4;
-  EkfSlam ekf(cfg);
-  for (std::uint64_t id = 1; id <= 4; ++id) {
-    const StampNs t = static_cast<StampNs>(id) * kSecond;
-    ekf.predict(ekf::planar_pose(0.3, 0.05, 0.1), t);
-    ekf.add_landmarks(t, {base_measurement(id, {2.0, 0.3 * static_cast<double>(id), 0.3})});
-  }
-  const Snapshot before(ekf);
-  const FrameResult r = ekf.add_landmarks(5 * kSecond, {base_measurement(5, {2.0, 0.0, 0.5})});
-  EXPECT_EQ(r.outcomes.at(0).status, MeasurementStatus::kAdded);
-  ASSERT_EQ(r.evicted, std::vector<std::uint64_t>{1});
-  EXPECT_EQ(ekf.landmark_ids(), (std::vector<std::uint64_t>{4, 2, 3, 5}));
-  const Eigen::MatrixXd P = ekf.covariance();
-  for (std::uint64_t a : {2u, 3u, 4u}) {
-    for (std::uint64_t b : {2u, 3u, 4u}) {
-      EXPECT_EQ(block_of(P, ekf.landmark_ids(), a, b), block_of(before.P, before.ids, a, b));
-    }
-    EXPECT_EQ(ekf.landmark_position(a), before.positions[a - 1]);
-  }
-  EXPECT_EQ(ekf.pose_covariance(), before.P.topLeftCorner(3, 3));
-  // Every landmark seen at this stamp: no room for another one.
-  ekf.update(5 * kSecond, {predicted(ekf, 2), predicted(ekf, 3), predicted(ekf, 4)});
-  const FrameResult none = ekf.add_landmarks(5 * kSecond, {base_measurement(6, {1.0, 0.0, 0.2})});
-  EXPECT_EQ(none.outcomes.at(0).status, MeasurementStatus::kStateFull);
-  EXPECT_EQ(ekf.counters().state_full, 1u);
-  EXPECT_FALSE(ekf.has_landmark(6));
 }
 
 }  // namespace
