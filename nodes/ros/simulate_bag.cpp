@@ -15,7 +15,7 @@ const char* const kUsage =
     "usage: simulate_bag --out FILE.bag [--config YAML] [--seed N] [--frames N]\n"
     "                    [--groundtruth FILE.txt] [--topic T]\n"
     "  Simulates a Kinect 0.5 m above a robot driving a loop several times through a room with\n"
-    "  coloured objects (the 'simulator' section of the YAML file; see config/default.yaml),\n"
+    "  coloured objects (the 'simulator' section of the YAML file; see config/simulator.yaml),\n"
     "  and writes the clouds (with a UINT32 'label' field: the object each point came from, 0\n"
     "  for floor and walls), the drifting odometry as tf odom -> base_link, and the camera\n"
     "  mounting base_link -> camera on /tf_static. The ground-truth trajectory of the base in\n"

@@ -360,11 +360,11 @@ struct FieldValues {
   }
 };
 
-TEST(SimulatorSequence, DefaultYamlDocumentsEveryFieldWithItsDefault) {
-  // config/default.yaml (two levels above this file) lists every field of the struct, and
+TEST(SimulatorSequence, SimulatorYamlDocumentsEveryFieldWithItsDefault) {
+  // config/simulator.yaml (two levels above this file) lists every field of the struct, and
   // loading it changes nothing.
   const std::string file = __FILE__;
-  const std::string yaml = file.substr(0, file.rfind("/test/unit/")) + "/config/default.yaml";
+  const std::string yaml = file.substr(0, file.rfind("/test/unit/")) + "/config/simulator.yaml";
   const YamlParamSource source = YamlParamSource::from_file(yaml);
   SimulatorConfig loaded, defaults;
   EXPECT_EQ(source.keys(SimulatorConfig::kSection), field_names(defaults));
