@@ -81,6 +81,7 @@ class PointGrid {
   std::array<std::int64_t, 3> min_{}, dims_{};
   std::vector<std::uint32_t> order_;  // point indices sorted by cell key
   std::vector<std::uint64_t> keys_;   // cell key of order_[i]
+  PointsF sorted_;                    // m, the coordinates of order_[i], contiguous
 };
 
 /// PCA normals from the neighbours within `normal_radius` (a subset of `nb`), flipped so that

@@ -75,7 +75,7 @@ struct FeaturesConfig {
   int plane_iterations = 200;    // iterations, RANSAC per plane
   int plane_min_points = 500;    // points, a smaller plane is kept (and stops the removal)
   double normal_radius = 0.075;  // m, neighbourhood of the normal PCA
-  double fpfh_radius = 0.15;     // m, neighbourhood of SPFH and of the FPFH weighting
+  double fpfh_radius = 0.10;     // m, neighbourhood of SPFH and of the FPFH weighting
   int colour_k = 10;             // points, neighbours per colour signature (self included)
   int threads = 2;               // threads, OpenMP threads of the neighbour and FPFH stages
 

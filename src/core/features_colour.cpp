@@ -18,22 +18,29 @@ ColourCounts colour_signatures(const PointGrid& grid, const Neighbourhoods& nb,
   }
   ColourCounts counts = ColourCounts::Zero(n, kColourBins);
   const auto want = static_cast<std::size_t>(k);
-#pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
-  for (std::ptrdiff_t p = 0; p < n; ++p) {
-    const auto u = static_cast<std::size_t>(p);
-    if (usable[u] == 0) continue;
-    // The radius neighbourhood holds the k nearest whenever it holds k usable points.
-    std::vector<std::pair<float, std::uint32_t>> near;
-    near.reserve(nb.size(u));
-    for (std::uint32_t i = nb.begin[u]; i < nb.end[u]; ++i) {
-      if (usable[nb.index[i]] != 0) near.emplace_back(nb.sq_dist[i], nb.index[i]);
-    }
-    if (near.size() >= want) {
-      std::nth_element(near.begin(), near.begin() + (k - 1), near.end());
-      for (std::size_t i = 0; i < want; ++i) ++counts(p, bins[near[i].second]);
-    } else {
-      for (const std::uint32_t q : grid.k_nearest(static_cast<std::uint32_t>(p), k, usable)) {
-        ++counts(p, bins[q]);
+#pragma omp parallel num_threads(threads) if (n > 1000)
+  {
+    std::vector<std::pair<float, std::uint32_t>> best;  // (squared distance, point), ascending
+#pragma omp for schedule(dynamic, 128)
+    for (std::ptrdiff_t p = 0; p < n; ++p) {
+      const auto u = static_cast<std::size_t>(p);
+      if (usable[u] == 0) continue;
+      // The radius neighbourhood holds the k nearest whenever it holds k usable points; they
+      // are kept by insertion into a sorted list of k (k is small).
+      best.clear();
+      for (std::uint32_t i = nb.begin[u]; i < nb.end[u]; ++i) {
+        if (usable[nb.index[i]] == 0) continue;
+        const std::pair<float, std::uint32_t> candidate(nb.sq_dist[i], nb.index[i]);
+        if (best.size() == want && !(candidate < best.back())) continue;
+        if (best.size() == want) best.pop_back();
+        best.insert(std::upper_bound(best.begin(), best.end(), candidate), candidate);
+      }
+      if (best.size() == want) {
+        for (const auto& entry : best) ++counts(p, bins[entry.second]);
+      } else {
+        for (const std::uint32_t q : grid.k_nearest(static_cast<std::uint32_t>(p), k, usable)) {
+          ++counts(p, bins[q]);
+        }
       }
     }
   }

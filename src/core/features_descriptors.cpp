@@ -15,7 +15,7 @@ PointsF estimate_normals(const PointsF& points, const Neighbourhoods& nb, float 
   PointsF normals(n, 3);
   valid.assign(static_cast<std::size_t>(n), 0);
   const float r2 = normal_radius * normal_radius;
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, 128) num_threads(threads) if (n > 1000)
   for (std::ptrdiff_t p = 0; p < n; ++p) {
     const auto u = static_cast<std::size_t>(p);
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -105,34 +105,70 @@ namespace {
 
 // pcl::FPFHEstimation's binning of one pair feature (double arithmetic as there).
 int bin_of(double value_in_unit_interval) {
-  const int bin = static_cast<int>(std::floor(kFpfhBins * value_in_unit_interval));
+  const double scaled = kFpfhBins * value_in_unit_interval;
+  const int truncated = static_cast<int>(scaled);
+  const int bin = truncated - (truncated > scaled ? 1 : 0);  // std::floor, inline
   return bin < 0 ? 0 : (bin >= kFpfhBins ? kFpfhBins - 1 : bin);
 }
 
 constexpr float kInvTwoPi = 1.0f / (2.0f * static_cast<float>(M_PI));
 
-// SPFH of one point: 100 / (valid neighbours) per pair in each of the three sub-histograms.
-void spfh_of(const PointsF& points, const PointsF& normals, const Neighbourhoods& nb,
-             const std::vector<std::uint8_t>& normal_ok, std::size_t p, float* out) {
-  std::uint32_t pairs = 0;
-  for (std::uint32_t i = nb.begin[p]; i < nb.end[p]; ++i) {
-    pairs += (nb.index[i] != p && normal_ok[nb.index[i]] != 0) ? 1u : 0u;
-  }
-  if (pairs == 0) return;
-  const float incr = 100.0f / static_cast<float>(pairs);
-  const Eigen::Vector3f p1 = points.row(static_cast<Eigen::Index>(p)).transpose();
-  const Eigen::Vector3f n1 = normals.row(static_cast<Eigen::Index>(p)).transpose();
+constexpr std::uint8_t kNoPair = 0xff;  // pair features undefined (see pair_features)
+
+// Counts the pair-feature bins of the pairs (p, q > p) into p's row of `counts` and records them
+// in `bins` (3 per neighbour entry) for q. The pair features are symmetric: the source of the
+// Darboux frame is chosen by the normals, not by the order of the pair (Rusu 2009), so each
+// unordered pair is computed once.
+void count_pairs_forward(const PointsF& points, const PointsF& normals, const Neighbourhoods& nb,
+                         const std::vector<std::uint8_t>& normal_ok, std::uint32_t p, float* counts,
+                         std::vector<std::uint8_t>& bins) {
+  const Eigen::Vector3f p1 = points.row(p).transpose();
+  const Eigen::Vector3f n1 = normals.row(p).transpose();
   for (std::uint32_t i = nb.begin[p]; i < nb.end[p]; ++i) {
     const std::uint32_t q = nb.index[i];
-    if (q == p || normal_ok[q] == 0) continue;
+    if (q <= p || normal_ok[q] == 0) continue;
     float f1 = 0.0f, f2 = 0.0f, f3 = 0.0f;
+    std::uint8_t* b = &bins[3 * static_cast<std::size_t>(i)];
     if (!darboux(p1, n1, points.row(q).transpose(), normals.row(q).transpose(), f1, f2, f3)) {
+      b[0] = kNoPair;
       continue;
     }
-    out[bin_of((f1 + M_PI) * kInvTwoPi)] += incr;
-    out[kFpfhBins + bin_of((f2 + 1.0) * 0.5)] += incr;
-    out[2 * kFpfhBins + bin_of((f3 + 1.0) * 0.5)] += incr;
+    b[0] = static_cast<std::uint8_t>(bin_of((f1 + M_PI) * kInvTwoPi));
+    b[1] = static_cast<std::uint8_t>(kFpfhBins + bin_of((f2 + 1.0) * 0.5));
+    b[2] = static_cast<std::uint8_t>(2 * kFpfhBins + bin_of((f3 + 1.0) * 0.5));
+    for (int f = 0; f < 3; ++f) counts[b[f]] += 1.0f;
   }
+}
+
+// SPFH of every point with a valid normal: 100 / (neighbours with valid normals) per pair in
+// each sub-histogram (pcl::FPFHEstimation::computePointSPFHSignature).
+Fpfh compute_spfh(const PointsF& points, const PointsF& normals, const Neighbourhoods& nb,
+                  const std::vector<std::uint8_t>& normal_ok, int threads) {
+  const auto n = static_cast<std::ptrdiff_t>(points.rows());
+  Fpfh spfh = Fpfh::Zero(n, 33);
+  std::vector<std::uint8_t> bins(3 * nb.index.size(), kNoPair);
+#pragma omp parallel for schedule(dynamic, 128) num_threads(threads) if (n > 1000)
+  for (std::ptrdiff_t p = 0; p < n; ++p) {
+    if (normal_ok[static_cast<std::size_t>(p)] != 0) {
+      count_pairs_forward(points, normals, nb, normal_ok, static_cast<std::uint32_t>(p),
+                          spfh.row(p).data(), bins);
+    }
+  }
+  for (std::uint32_t p = 0; p < static_cast<std::uint32_t>(n); ++p) {  // the pairs seen from q
+    for (std::uint32_t i = nb.begin[p]; i < nb.end[p]; ++i) {
+      const std::uint8_t* b = &bins[3 * static_cast<std::size_t>(i)];
+      if (nb.index[i] <= p || b[0] == kNoPair) continue;
+      for (int f = 0; f < 3; ++f) spfh(nb.index[i], b[f]) += 1.0f;
+    }
+  }
+  for (std::uint32_t p = 0; p < static_cast<std::uint32_t>(n); ++p) {
+    std::uint32_t pairs = 0;
+    for (std::uint32_t i = nb.begin[p]; i < nb.end[p]; ++i) {
+      pairs += (nb.index[i] != p && normal_ok[nb.index[i]] != 0) ? 1u : 0u;
+    }
+    if (pairs > 0) spfh.row(p) *= 100.0f / static_cast<float>(pairs);
+  }
+  return spfh;
 }
 
 // FPFH of one point: the 1/d^2-weighted sum of its neighbours' SPFH, each sub-histogram
@@ -162,14 +198,8 @@ bool weight_spfh(const Fpfh& spfh, const std::vector<float>& spfh_mass, const Ne
 Fpfh compute_fpfh(const PointsF& points, const PointsF& normals, const Neighbourhoods& nb,
                   std::vector<std::uint8_t>& valid, int threads) {
   const auto n = static_cast<std::ptrdiff_t>(points.rows());
-  Fpfh spfh = Fpfh::Zero(n, 33);
   const std::vector<std::uint8_t> normal_ok = valid;
-#pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
-  for (std::ptrdiff_t p = 0; p < n; ++p) {
-    if (normal_ok[static_cast<std::size_t>(p)] != 0) {
-      spfh_of(points, normals, nb, normal_ok, static_cast<std::size_t>(p), spfh.row(p).data());
-    }
-  }
+  const Fpfh spfh = compute_spfh(points, normals, nb, normal_ok, threads);
   std::vector<float> spfh_mass(3 * static_cast<std::size_t>(n));
   for (std::ptrdiff_t p = 0; p < n; ++p) {
     for (int f = 0; f < 3; ++f) {
@@ -178,7 +208,7 @@ Fpfh compute_fpfh(const PointsF& points, const PointsF& normals, const Neighbour
     }
   }
   Fpfh fpfh = Fpfh::Zero(n, 33);
-#pragma omp parallel for schedule(dynamic, 256) num_threads(threads)
+#pragma omp parallel for schedule(dynamic, 128) num_threads(threads) if (n > 1000)
   for (std::ptrdiff_t p = 0; p < n; ++p) {
     const auto u = static_cast<std::size_t>(p);
     if (normal_ok[u] != 0 && !weight_spfh(spfh, spfh_mass, nb, normal_ok, u, fpfh.row(p).data())) {

@@ -23,7 +23,7 @@ PointGrid::PointGrid(const PointsF& points, float cell)
   }
   for (std::uint32_t p = 0; p < n; ++p) {
     for (int d = 0; d < 3; ++d) {
-      const auto c = static_cast<std::int64_t>(std::floor(points(p, d) * inv_cell_));
+      const std::int64_t c = detail::floor_to_int(points(p, d) * inv_cell_);
       min_[d] = std::min(min_[d], c);
       hi[d] = std::max(hi[d], c);
     }
@@ -33,13 +33,17 @@ PointGrid::PointGrid(const PointsF& points, float cell)
   for (std::uint32_t p = 0; p < n; ++p) keys[p] = key(cell_of(p));
   order_ = detail::sort_by_key(keys);
   keys_.resize(n);
-  for (std::uint32_t i = 0; i < n; ++i) keys_[i] = keys[order_[i]];
+  sorted_.resize(n, 3);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    keys_[i] = keys[order_[i]];
+    sorted_.row(i) = points.row(order_[i]);
+  }
 }
 
 std::array<std::int64_t, 3> PointGrid::cell_of(std::uint32_t p) const {
   std::array<std::int64_t, 3> c{};
   for (int d = 0; d < 3; ++d) {
-    c[d] = static_cast<std::int64_t>(std::floor(points_(p, d) * inv_cell_)) - min_[d];
+    c[d] = detail::floor_to_int(points_(p, d) * inv_cell_) - min_[d];
   }
   return c;
 }
@@ -77,7 +81,7 @@ Neighbourhoods PointGrid::radius_neighbours(float radius, int threads) const {
   std::vector<std::vector<std::uint32_t>> chunk_index(kChunks);
   std::vector<std::vector<float>> chunk_dist(kChunks);
   const float r2 = radius * radius;
-#pragma omp parallel for schedule(dynamic) num_threads(threads)
+#pragma omp parallel for schedule(dynamic) num_threads(threads) if (n > 1000)
   for (std::size_t chunk = 0; chunk < kChunks; ++chunk) {
     auto& out_index = chunk_index[chunk];
     auto& out_dist = chunk_dist[chunk];
@@ -89,15 +93,14 @@ Neighbourhoods PointGrid::radius_neighbours(float radius, int threads) const {
           ranges[r++] = row(home[0] - 1, 2, home[1] + dy, home[2] + dz);
       for (std::size_t i = cell_start[c]; i < cell_start[c + 1]; ++i) {
         const std::uint32_t p = order_[i];
-        const float px = points_(p, 0), py = points_(p, 1), pz = points_(p, 2);
+        const float px = sorted_(i, 0), py = sorted_(i, 1), pz = sorted_(i, 2);
         nb.begin[p] = static_cast<std::uint32_t>(out_index.size());
         for (const auto& range : ranges) {
           for (std::size_t j = range.first; j < range.second; ++j) {
-            const std::uint32_t q = order_[j];
-            const float dx = points_(q, 0) - px, dy = points_(q, 1) - py, dz = points_(q, 2) - pz;
+            const float dx = sorted_(j, 0) - px, dy = sorted_(j, 1) - py, dz = sorted_(j, 2) - pz;
             const float d2 = dx * dx + dy * dy + dz * dz;
             if (d2 <= r2) {
-              out_index.push_back(q);
+              out_index.push_back(order_[j]);
               out_dist.push_back(d2);
             }
           }

@@ -1,5 +1,6 @@
-// Stable LSD radix sort of 64-bit keys, shared by the voxel grid and the neighbour grid (a
-// comparison sort of the 240k points of a Kinect frame would cost more than the whole grid).
+// Helpers shared by the voxel grid and the neighbour grid: a stable LSD radix sort of 64-bit
+// keys (a comparison sort of the 240k points of a Kinect frame would cost more than the whole
+// grid) and an inline floor.
 #pragma once
 
 #include <algorithm>
@@ -9,6 +10,12 @@
 #include <vector>
 
 namespace signature_slam::features::detail {
+
+/// std::floor for |x| < 2^62 without a libm call (floorf is not inlined without SSE4.1).
+inline std::int64_t floor_to_int(float x) {
+  const auto i = static_cast<std::int64_t>(x);
+  return i - (static_cast<float>(i) > x ? 1 : 0);
+}
 
 inline int bits_of(std::uint64_t value) {
   int bits = 0;
@@ -39,6 +46,13 @@ inline std::vector<std::uint32_t> sort_by_key(const std::vector<std::uint64_t>& 
   const int key_bits = bits_of(max_key);
   const int index_bits = bits_of(n);
   std::vector<std::uint32_t> order(n);
+  if (max_key < 4 * static_cast<std::uint64_t>(n)) {  // few distinct keys: one counting sort
+    std::vector<std::uint32_t> start(max_key + 2, 0);
+    for (const std::uint64_t k : keys) ++start[k + 1];
+    for (std::size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
+    for (std::size_t i = 0; i < n; ++i) order[start[keys[i]]++] = static_cast<std::uint32_t>(i);
+    return order;
+  }
   if (key_bits + index_bits <= 64) {
     std::vector<std::uint64_t> packed(n);
     for (std::size_t i = 0; i < n; ++i) packed[i] = (keys[i] << index_bits) | i;

@@ -50,9 +50,8 @@ namespace {
 
 // Integer voxel coordinates exactly as pcl::VoxelGrid computes them (float arithmetic).
 std::array<std::int64_t, 3> voxel_of(const float* p, float inv_leaf) {
-  return {static_cast<std::int64_t>(std::floor(p[0] * inv_leaf)),
-          static_cast<std::int64_t>(std::floor(p[1] * inv_leaf)),
-          static_cast<std::int64_t>(std::floor(p[2] * inv_leaf))};
+  return {detail::floor_to_int(p[0] * inv_leaf), detail::floor_to_int(p[1] * inv_leaf),
+          detail::floor_to_int(p[2] * inv_leaf)};
 }
 
 }  // namespace

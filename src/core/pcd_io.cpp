@@ -40,9 +40,13 @@ T read_at(const pcl::PCLPointCloud2& blob, std::size_t point, std::uint32_t offs
 
 RawCloud load_pcd(const std::string& path) {
   pcl::PCLPointCloud2 blob;
-  if (!std::ifstream(path).good() || pcl::io::loadPCDFile(path, blob) != 0) {
+  pcl::PCDReader reader;
+  // The header is checked first: pcl::PCDReader::read crashes on a file without fields.
+  if (!std::ifstream(path).good() || reader.readHeader(path, blob) != 0) {
     throw std::runtime_error("load_pcd: cannot read " + path);
   }
+  for (const char* name : {"x", "y", "z"}) require_float(blob, name, path);
+  if (reader.read(path, blob) != 0) throw std::runtime_error("load_pcd: cannot read " + path);
   const std::uint32_t offsets[3] = {require_float(blob, "x", path).offset,
                                     require_float(blob, "y", path).offset,
                                     require_float(blob, "z", path).offset};
