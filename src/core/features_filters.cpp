@@ -1,5 +1,10 @@
 // The optional PCL filters of the feature pipeline (thesis Figure 10: "Stat removal", "RANSAC"):
 // statistical outlier removal and removal of dominant planes (floor, walls, table top).
+// PCL's templates are instantiated here rather than taken precompiled from the PCL libraries:
+// under AddressSanitizer Eigen allocates with its own aligned malloc while the PCL binaries use
+// plain malloc, and an Eigen buffer allocated on one side and freed on the other aborts (CI's
+// sanitizer build). Compiled here, allocation and release match.
+#define PCL_NO_PRECOMPILE
 #include <pcl/ModelCoefficients.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/point_types.h>

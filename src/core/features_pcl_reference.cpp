@@ -1,4 +1,9 @@
 // The plain PCL chain (pcl_reference.hpp): stock PCL classes with their default settings.
+// PCL's templates are instantiated here rather than taken precompiled from the PCL libraries:
+// under AddressSanitizer Eigen allocates with its own aligned malloc while the PCL binaries use
+// plain malloc, and an Eigen buffer allocated on one side and freed on the other aborts (CI's
+// sanitizer build). Compiled here, allocation and release match.
+#define PCL_NO_PRECOMPILE
 #include <pcl/features/fpfh_omp.h>
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/filters/filter.h>
