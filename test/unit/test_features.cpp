@@ -282,6 +282,30 @@ TEST(FeatureExtractor, SameInputSameOutputOnAnyThreadCount) {
   }
 }
 
+// Five points 30 cm in front of a 2 cm-leaf plane: their mean distance to 20 neighbours is
+// ~0.3 m against ~0.03 m on the plane, far beyond mean + 1 sigma, so outlier removal drops them;
+// on a regular grid only the plane's border points have a larger mean distance than the
+// interior, so fewer than a fifth of the voxels go in all.
+TEST(FeatureExtractor, OutlierRemovalDropsIsolatedPoints) {
+  RawCloud cloud;
+  add_patch(cloud, {-0.3, -0.3, 1.2}, {0.6, 0.0, 0.0}, {0.0, 0.6, 0.0}, 0.005, {90, 90, 90});
+  const std::size_t plane = cloud.size();
+  for (int i = 0; i < 5; ++i) {
+    cloud.xyz.insert(cloud.xyz.end(), {-0.2f + 0.1f * float(i), 0.05f * float(i), 0.9f});
+    cloud.rgb.insert(cloud.rgb.end(), {90, 90, 90});
+  }
+  cloud.width = static_cast<std::uint32_t>(cloud.size());
+  FeaturesConfig config = small_config();
+  config.outlier_removal = true;
+  const FeatureResult r = FeatureExtractor(config).extract(cloud, Eigen::Isometry3d::Identity());
+  expect_finite(r);
+  for (std::size_t i = plane; i < cloud.size(); ++i) EXPECT_EQ(r.point_of_raw[i], -1);
+  EXPECT_GE(r.counts.outliers_removed, 5u);
+  EXPECT_LT(double(r.counts.outliers_removed), 0.2 * double(r.counts.voxels));
+  EXPECT_EQ(r.counts.output_points + r.counts.outliers_removed + r.counts.isolated_removed,
+            r.counts.voxels);
+}
+
 // ---- bad input ----
 
 FeatureResult run(const RawCloud& cloud, const FeaturesConfig& config = small_config()) {
