@@ -4,6 +4,8 @@
 // under AddressSanitizer Eigen allocates with its own aligned malloc while the PCL binaries use
 // plain malloc, and an Eigen buffer allocated on one side and freed on the other aborts (CI's
 // sanitizer build). Compiled here, allocation and release match.
+// GCC's -Wmaybe-uninitialized misfires inside PCL's plane-model templates compiled at -O3.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #define PCL_NO_PRECOMPILE
 #include <pcl/ModelCoefficients.h>
 #include <pcl/filters/statistical_outlier_removal.h>
