@@ -29,9 +29,10 @@ struct VoxelGrid {
 };
 
 /// One point per occupied voxel of edge `leaf` (m) of the raw points `indices`, in the order of
-/// pcl::VoxelGrid: voxels sorted by (i - i_min) + nx ((j - j_min) + ny (k - k_min)).
+/// pcl::VoxelGrid: voxels sorted by (i - i_min) + nx ((j - j_min) + ny (k - k_min)). The result
+/// does not depend on `threads`.
 VoxelGrid voxel_downsample(const RawCloud& cloud, const std::vector<std::uint32_t>& indices,
-                           double leaf);
+                           double leaf, int threads = 1);
 
 /// Statistical outlier removal (pcl::StatisticalOutlierRemoval, mean distance to `mean_k`
 /// neighbours beyond mean + stddev * sigma) among the points with keep[p]; clears their keep.

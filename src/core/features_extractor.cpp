@@ -95,7 +95,8 @@ FeatureResult FeatureExtractor::extract(const RawCloud& cloud,
   out.ms.crop = ms_since(t);
   if (in_range.empty()) return finish("no finite point within the depth range");
 
-  const features::VoxelGrid grid = features::voxel_downsample(cloud, in_range, config_.leaf);
+  const features::VoxelGrid grid =
+      features::voxel_downsample(cloud, in_range, config_.leaf, config_.threads);
   out.counts.voxels = static_cast<std::size_t>(grid.points.rows());
   out.ms.voxel = ms_since(t);
   std::vector<std::uint8_t> keep(out.counts.voxels, 1);

@@ -54,17 +54,51 @@ std::array<std::int64_t, 3> voxel_of(const float* p, float inv_leaf) {
           detail::floor_to_int(p[2] * inv_leaf)};
 }
 
+// Centroid and mean colour of each voxel (its raw points are order[start[v] .. start[v + 1]) of
+// `indices`), summed in sorted order by one thread, so the result does not depend on `threads`.
+void accumulate_voxels(const RawCloud& cloud, const std::vector<std::uint32_t>& indices,
+                       const std::vector<std::uint32_t>& order,
+                       const std::vector<std::size_t>& start, VoxelGrid& grid, int threads) {
+  const auto voxels = static_cast<std::ptrdiff_t>(start.size() - 1);
+  const bool colour = cloud.has_colour();
+  grid.points.resize(voxels, 3);
+  if (colour) grid.rgb.resize(3 * static_cast<std::size_t>(voxels));
+#pragma omp parallel for schedule(dynamic, 256) num_threads(threads) if (voxels > 2000)
+  for (std::ptrdiff_t v = 0; v < voxels; ++v) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    std::array<std::uint32_t, 3> rgb{};
+    const auto u = static_cast<std::size_t>(v);
+    for (std::size_t s = start[u]; s < start[u + 1]; ++s) {
+      const std::uint32_t raw = indices[order[s]];
+      sum += Eigen::Vector3d(cloud.xyz[3 * raw], cloud.xyz[3 * raw + 1], cloud.xyz[3 * raw + 2]);
+      for (std::size_t d = 0; colour && d < 3; ++d) rgb[d] += cloud.rgb[3 * raw + d];
+      grid.of_raw[raw] = static_cast<std::int32_t>(v);
+    }
+    const auto count = static_cast<std::uint32_t>(start[u + 1] - start[u]);
+    grid.points.row(v) = (sum / count).cast<float>().transpose();
+    for (std::size_t d = 0; colour && d < 3; ++d) {
+      grid.rgb[3 * u + d] = static_cast<std::uint8_t>((rgb[d] + count / 2) / count);
+    }
+  }
+}
+
 }  // namespace
 
 VoxelGrid voxel_downsample(const RawCloud& cloud, const std::vector<std::uint32_t>& indices,
-                           double leaf) {
+                           double leaf, int threads) {
   VoxelGrid grid;
   grid.of_raw.assign(cloud.size(), -1);
   if (indices.empty()) return grid;
   const float inv_leaf = 1.0f / static_cast<float>(leaf);
-  std::array<std::int64_t, 3> lo = voxel_of(&cloud.xyz[3 * indices[0]], inv_leaf), hi = lo;
-  for (const std::uint32_t i : indices) {
-    const auto v = voxel_of(&cloud.xyz[3 * i], inv_leaf);
+  const auto n = static_cast<std::ptrdiff_t>(indices.size());
+  std::vector<std::array<std::int64_t, 3>> ijk(indices.size());
+#pragma omp parallel for schedule(static) num_threads(threads) if (n > 20000)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    ijk[static_cast<std::size_t>(i)] =
+        voxel_of(&cloud.xyz[3 * indices[static_cast<std::size_t>(i)]], inv_leaf);
+  }
+  std::array<std::int64_t, 3> lo = ijk[0], hi = ijk[0];
+  for (const auto& v : ijk) {
     for (int d = 0; d < 3; ++d) {
       lo[d] = std::min(lo[d], v[d]);
       hi[d] = std::max(hi[d], v[d]);
@@ -80,41 +114,18 @@ VoxelGrid voxel_downsample(const RawCloud& cloud, const std::vector<std::uint32_
   const auto nx = static_cast<std::uint64_t>(hi[0] - lo[0] + 1);
   const auto nxy = nx * static_cast<std::uint64_t>(hi[1] - lo[1] + 1);
   std::vector<std::uint64_t> keys(indices.size());
-  for (std::size_t n = 0; n < indices.size(); ++n) {
-    const auto v = voxel_of(&cloud.xyz[3 * indices[n]], inv_leaf);
-    keys[n] = static_cast<std::uint64_t>(v[0] - lo[0]) +
-              nx * static_cast<std::uint64_t>(v[1] - lo[1]) +
-              nxy * static_cast<std::uint64_t>(v[2] - lo[2]);
+  for (std::size_t i = 0; i < indices.size(); ++i) {
+    keys[i] = static_cast<std::uint64_t>(ijk[i][0] - lo[0]) +
+              nx * static_cast<std::uint64_t>(ijk[i][1] - lo[1]) +
+              nxy * static_cast<std::uint64_t>(ijk[i][2] - lo[2]);
   }
   const std::vector<std::uint32_t> order = detail::sort_by_key(keys);
-
-  const bool colour = cloud.has_colour();
-  std::vector<Eigen::Vector3d> sums;
-  std::vector<std::array<std::uint32_t, 4>> colour_sums;  // r, g, b, count
+  std::vector<std::size_t> start;  // first position in `order` of each voxel, then the end
   for (std::size_t s = 0; s < order.size(); ++s) {
-    const std::uint32_t raw = indices[order[s]];
-    if (s == 0 || keys[order[s]] != keys[order[s - 1]]) {
-      sums.emplace_back(Eigen::Vector3d::Zero());
-      colour_sums.push_back({0, 0, 0, 0});
-    }
-    const float* p = &cloud.xyz[3 * raw];
-    sums.back() += Eigen::Vector3d(p[0], p[1], p[2]);
-    auto& c = colour_sums.back();
-    if (colour) {
-      for (int d = 0; d < 3; ++d) c[d] += cloud.rgb[3 * raw + d];
-    }
-    ++c[3];
-    grid.of_raw[raw] = static_cast<std::int32_t>(sums.size() - 1);
+    if (s == 0 || keys[order[s]] != keys[order[s - 1]]) start.push_back(s);
   }
-  grid.points.resize(static_cast<Eigen::Index>(sums.size()), 3);
-  if (colour) grid.rgb.resize(3 * sums.size());
-  for (std::size_t v = 0; v < sums.size(); ++v) {
-    const std::uint32_t count = colour_sums[v][3];
-    grid.points.row(static_cast<Eigen::Index>(v)) = (sums[v] / count).cast<float>().transpose();
-    for (int d = 0; colour && d < 3; ++d) {
-      grid.rgb[3 * v + d] = static_cast<std::uint8_t>((colour_sums[v][d] + count / 2) / count);
-    }
-  }
+  start.push_back(order.size());
+  accumulate_voxels(cloud, indices, order, start, grid, threads);
   return grid;
 }
 
