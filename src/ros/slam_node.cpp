@@ -4,6 +4,7 @@
 #include <tf2_eigen/tf2_eigen.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include <cstdio>
 #include <filesystem>
 
 #include "signature_slam/ros/cloud_msg.hpp"
@@ -59,8 +60,12 @@ SlamNode::~SlamNode() {
   if (!ros_config_.map_path.empty() && driver_.pipeline() != nullptr) {
     driver_.pipeline()->map().save(ros_config_.map_path);
   }
-  ROS_INFO("slam_node: %zu frames received, %zu processed, %zu dropped, %zu skipped", received_,
-           driver_.statistics().frames().size(), dropped_, driver_.skipped());
+  // Printed directly: after a SIGINT rosconsole may already be shut down.
+  std::printf(
+      "slam_node: %zu frames received, %zu processed, %zu dropped, %zu skipped; %zu landmarks\n",
+      received_, driver_.statistics().frames().size(), dropped_, driver_.skipped(),
+      driver_.pipeline() ? driver_.pipeline()->map().size() : 0);
+  std::fflush(stdout);
 }
 
 void SlamNode::subscribe() {
@@ -130,6 +135,12 @@ void SlamNode::work() {
       continue;
     }
     publish(*report);
+    const FrameStats& stats = driver_.statistics().frames().back();
+    ROS_INFO_THROTTLE(2.0,
+                      "slam_node: frame %zu: %zu points, %zu clusters, %zu new, %zu matched; %zu "
+                      "landmarks, %zu dropped",
+                      driver_.statistics().frames().size(), stats.output_points, stats.clusters,
+                      stats.new_landmarks, stats.matched, stats.landmarks, dropped_);
   }
 }
 
