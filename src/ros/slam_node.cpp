@@ -222,7 +222,8 @@ int run_slam_node() {
     SlamNode node(ros::NodeHandle(), ros::NodeHandle("~"));
     ros::spin();
   } catch (const std::exception& e) {
-    ROS_FATAL("slam_node: %s", e.what());
+    // Printed directly: rosconsole may not be set up when the constructor throws.
+    std::fprintf(stderr, "slam_node: error: %s\n", e.what());
     return 1;
   }
   return 0;

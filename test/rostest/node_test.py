@@ -1,0 +1,144 @@
+#!/usr/bin/python3
+"""Integration tests of slam_node (rostest): the node over a bag built from the real
+kinect_sequence frames publishes landmarks and map -> odom, gives the same map as process_bag,
+survives malformed clouds, and refuses bad parameters and unreadable maps with a message."""
+import json
+import os
+import subprocess
+import tempfile
+import unittest
+
+import rosbag
+import rospy
+import rostest
+from sensor_msgs.msg import PointCloud2, PointField
+from std_srvs.srv import Trigger
+from geometry_msgs.msg import PoseWithCovarianceStamped
+from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import Marker, MarkerArray
+
+PKG = "signature_slam"
+CLOUD_TOPIC = "/camera/depth_registered/points"
+
+
+def data_dir():
+    """SIGNATURE_SLAM_DATA, else ../shared/data beside the repository (the test/ folder is a
+    link into it)."""
+    if os.environ.get("SIGNATURE_SLAM_DATA"):
+        return os.environ["SIGNATURE_SLAM_DATA"]
+    repo = os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
+    return os.path.join(os.path.dirname(repo), "shared", "data")
+
+
+def run(*args, timeout=600):
+    return subprocess.run(["rosrun", PKG] + list(args), capture_output=True, text=True,
+                          timeout=timeout)
+
+
+class SlamNodeTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("node_test")
+        cls.tmp = tempfile.mkdtemp(prefix="signature_slam_rostest_")
+        cls.bag = os.path.join(cls.tmp, "kinect.bag")
+        made = run("make_bag", "--pcd-dir", os.path.join(data_dir(), "kinect_sequence"),
+                   "--prefix", "frame_", "--out", cls.bag)
+        assert made.returncode == 0, made.stderr
+        cls.poses, cls.markers, cls.map_odom = [], [], []
+        rospy.Subscriber("/slam_node/pose", PoseWithCovarianceStamped, cls.poses.append)
+        rospy.Subscriber("/slam_node/landmarks", MarkerArray, cls.markers.append)
+        rospy.Subscriber("/tf", TFMessage, lambda m: cls.map_odom.extend(
+            t for t in m.transforms if t.header.frame_id == "map" and t.child_frame_id == "odom"))
+        cls.cloud_pub = rospy.Publisher(CLOUD_TOPIC, PointCloud2, queue_size=10)
+        cls.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=10)
+        cls.static_pub = rospy.Publisher("/tf_static", TFMessage, queue_size=10, latch=True)
+        rospy.wait_for_service("/slam_node/reset", timeout=60)
+        # A map left by an earlier run was loaded at start: start from an empty one.
+        assert rospy.ServiceProxy("/slam_node/reset", Trigger)().success
+        rospy.sleep(1.0)
+
+    def wait_for(self, condition, seconds):
+        deadline = rospy.Time.now() + rospy.Duration(seconds)
+        while not condition() and rospy.Time.now() < deadline and not rospy.is_shutdown():
+            rospy.sleep(0.1)
+        return condition()
+
+    def publish_bag_frame_by_frame(self):
+        """Each cloud after its transforms, the next only when the node has published the pose
+        of this one: no frame is dropped, so the node sees exactly what process_bag reads."""
+        with rosbag.Bag(self.bag) as bag:
+            for topic, msg, _ in bag.read_messages():
+                if topic == "/tf_static":
+                    self.static_pub.publish(msg)
+                elif topic == "/tf":
+                    self.tf_pub.publish(msg)
+                else:
+                    count = len(self.poses)
+                    rospy.sleep(0.3)
+                    self.cloud_pub.publish(msg)
+                    self.assertTrue(self.wait_for(lambda: len(self.poses) > count, 300),
+                                    "no pose published for the cloud at %s" % msg.header.stamp)
+
+    def test_1_kinect_bag_gives_landmarks_and_map_to_odom(self):
+        self.publish_bag_frame_by_frame()
+        self.assertEqual(len(self.poses), 3)
+        self.assertTrue(self.wait_for(lambda: self.markers, 10))
+        spheres = [m for m in self.markers[-1].markers if m.type == Marker.SPHERE]
+        self.assertGreater(len(spheres), 0, "no landmark ellipsoid published")
+        self.assertGreater(len(self.map_odom), 0, "no map -> odom transform on /tf")
+
+    def test_2_node_map_equals_process_bag_map(self):
+        saved = rospy.ServiceProxy("/slam_node/save_map", Trigger)()
+        self.assertTrue(saved.success, saved.message)
+        node_map = os.path.join(os.environ.get("ROS_HOME", "/tmp"), "rostest_node_map.db")
+        bag_map = os.path.join(self.tmp, "process_bag.db")
+        result = run("process_bag", "--bag", self.bag, "--map", bag_map)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        exported = []
+        for path in (node_map, bag_map):
+            out = run("map_tool", "export", path, "--format", "json")
+            self.assertEqual(out.returncode, 0, out.stderr)
+            exported.append(json.loads(out.stdout))
+        self.assertGreater(len(exported[0]["landmarks"]), 0)
+        self.assertEqual(exported[0]["landmarks"], exported[1]["landmarks"])
+
+    def test_3_malformed_clouds_are_refused_and_the_node_keeps_running(self):
+        with rosbag.Bag(self.bag) as bag:
+            good = next(m for t, m, _ in bag.read_messages(topics=[CLOUD_TOPIC]))
+        short = PointCloud2(header=good.header, height=good.height, width=good.width,
+                            fields=good.fields, point_step=good.point_step,
+                            row_step=good.row_step, data=good.data[:-7])
+        no_xyz = PointCloud2(header=good.header, height=1, width=1,
+                             fields=[PointField("rgb", 0, PointField.FLOAT32, 1)],
+                             point_step=4, row_step=4, data=bytes(4))
+        count = len(self.poses)
+        for msg in (short, no_xyz):
+            self.cloud_pub.publish(msg)
+            rospy.sleep(1.0)
+        self.assertEqual(len(self.poses), count, "a malformed cloud produced a pose")
+        self.assertTrue(subprocess.run(["rosnode", "ping", "-c", "1", "/slam_node"],
+                                       capture_output=True).returncode == 0)
+
+    def test_4_bad_parameters_and_maps_stop_the_node_with_their_name(self):
+        bad_param = run("slam_node", "__name:=bad_param", "_features/leaf:=-1.0", timeout=60)
+        self.assertEqual(bad_param.returncode, 1)
+        self.assertIn("features/leaf", bad_param.stdout + bad_param.stderr)
+        unknown = run("slam_node", "__name:=unknown_param", "_sampler/alhpa:=2.0", timeout=60)
+        self.assertEqual(unknown.returncode, 1)
+        self.assertIn("sampler/alhpa: unknown parameter", unknown.stdout + unknown.stderr)
+        garbage = os.path.join(self.tmp, "garbage.db")
+        with open(garbage, "w") as f:
+            f.write("this is not a map\n" * 100)
+        bad_map = run("slam_node", "__name:=bad_map", "_ros/map_path:=" + garbage, timeout=60)
+        self.assertEqual(bad_map.returncode, 1)
+        self.assertIn(garbage, bad_map.stdout + bad_map.stderr)
+
+    def test_5_process_bag_names_the_topics_of_a_bag_without_the_cloud(self):
+        result = run("process_bag", "--bag", self.bag, "--cloud-topic", "/no/such/topic")
+        self.assertNotEqual(result.returncode, 0)
+        self.assertIn("/no/such/topic", result.stderr)
+        self.assertIn(CLOUD_TOPIC + " (sensor_msgs/PointCloud2)", result.stderr)
+
+
+if __name__ == "__main__":
+    rostest.rosrun(PKG, "node_integration", SlamNodeTest)
