@@ -54,6 +54,11 @@ if(NOT SIGNATURE_SLAM_CORE_ONLY)
   add_test(NAME consumer_project
            COMMAND bash ${PROJECT_SOURCE_DIR}/test/consumer/run_consumer_test.sh
                    ${CATKIN_DEVEL_PREFIX} ${CMAKE_CURRENT_BINARY_DIR}/consumer_build)
+  # rviz under Xvfb shows the landmarks (test/rviz; the screenshot stays in the build folder).
+  add_test(NAME rviz_screenshot
+           COMMAND bash ${PROJECT_SOURCE_DIR}/test/rviz/rviz_screenshot_test.sh
+                   ${CMAKE_CURRENT_BINARY_DIR}/rviz_screenshot)
+  set_tests_properties(rviz_screenshot PROPERTIES TIMEOUT 600)
   find_package(rostest REQUIRED)
   file(GLOB _rostests CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/test/rostest/*.test")
   foreach(launch ${_rostests})

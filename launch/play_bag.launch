@@ -6,6 +6,7 @@
   <arg name="config" default="$(find signature_slam)/config/default.yaml"/>
   <arg name="map_path" default=""/>
   <arg name="use_odometry" default="true"/>
+  <arg name="rviz_config" default="$(find signature_slam)/config/slam.rviz"/>
 
   <param name="use_sim_time" value="true"/>
   <include file="$(find signature_slam)/launch/slam.launch">
@@ -15,5 +16,5 @@
   </include>
   <!-- The delay lets the node and rviz subscribe before the first message. -->
   <node pkg="rosbag" type="play" name="player" args="--clock --delay 2 --rate $(arg rate) $(arg bag)"/>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find signature_slam)/config/slam.rviz"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(arg rviz_config)"/>
 </launch>
