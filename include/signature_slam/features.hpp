@@ -15,6 +15,8 @@
 //  7. FPFH (Rusu 2009, the exact arithmetic of pcl::FPFHEstimation: 3 x 11 bins, 1/d^2 weights);
 //  8. the angular scalar a (below) and the colour signature c (below);
 //  9. positions pushed through T_map_sensor into the map frame.
+// Observations::voxel holds each row's index in the voxel grid of stage 2 (before the filters);
+// FeatureResult::point_of_raw maps every input point to its row (-1: dropped at some stage).
 //
 // Angular scalar (the exact definition). The FPFH of a point is three 11-bin sub-histograms
 // H_f (f = alpha, phi, theta), each summing to 100. On an ideal plane every pair feature is 0, so

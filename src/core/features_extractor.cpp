@@ -66,6 +66,45 @@ Kept compact(const features::VoxelGrid& grid, const std::vector<std::uint8_t>& k
   return kept;
 }
 
+// Stages 3-4: the optional statistical outlier and plane removal; the voxels they keep.
+std::vector<std::uint8_t> optional_filters(const FeaturesConfig& config,
+                                           const features::VoxelGrid& grid, FeatureResult& out,
+                                           Clock::time_point& t) {
+  std::vector<std::uint8_t> keep(out.counts.voxels, 1);
+  if (config.outlier_removal) {
+    out.counts.outliers_removed =
+        features::remove_outliers(grid.points, keep, config.outlier_mean_k, config.outlier_stddev);
+  }
+  out.ms.outliers = ms_since(t);
+  if (config.plane_removal) {
+    out.counts.planes_removed = features::remove_planes(
+        grid.points, keep, config.plane_count, config.plane_distance, config.plane_iterations,
+        config.plane_min_points, out.counts.plane_points_removed);
+  }
+  out.ms.planes = ms_since(t);
+  return keep;
+}
+
+// Stage 9: map-frame positions and voxels of the output rows (kept points `rows`), and the row
+// of every raw point.
+void place_rows(const Kept& kept, const std::vector<std::uint32_t>& rows,
+                const features::VoxelGrid& grid, const Eigen::Isometry3d& T_map_sensor,
+                FeatureResult& out) {
+  std::vector<std::int32_t> row_of_voxel(out.counts.voxels, -1);
+  out.obs.positions.resize(static_cast<Eigen::Index>(rows.size()), 3);
+  out.obs.voxel.resize(rows.size());
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const Eigen::Vector3d s = kept.points.row(rows[r]).cast<double>().transpose();
+    out.obs.positions.row(static_cast<Eigen::Index>(r)) = (T_map_sensor * s).transpose();
+    out.obs.voxel[r] = kept.voxel[rows[r]];
+    row_of_voxel[kept.voxel[rows[r]]] = static_cast<std::int32_t>(r);
+  }
+  for (std::size_t i = 0; i < grid.of_raw.size(); ++i) {
+    if (grid.of_raw[i] >= 0) out.point_of_raw[i] = row_of_voxel[grid.of_raw[i]];
+  }
+  out.counts.output_points = rows.size();
+}
+
 }  // namespace
 
 FeatureExtractor::FeatureExtractor(const FeaturesConfig& config) : config_(config) {
@@ -99,20 +138,7 @@ FeatureResult FeatureExtractor::extract(const RawCloud& cloud,
       features::voxel_downsample(cloud, in_range, config_.leaf, config_.threads);
   out.counts.voxels = static_cast<std::size_t>(grid.points.rows());
   out.ms.voxel = ms_since(t);
-  std::vector<std::uint8_t> keep(out.counts.voxels, 1);
-  if (config_.outlier_removal) {
-    out.counts.outliers_removed = features::remove_outliers(
-        grid.points, keep, config_.outlier_mean_k, config_.outlier_stddev);
-  }
-  out.ms.outliers = ms_since(t);
-  if (config_.plane_removal) {
-    out.counts.planes_removed = features::remove_planes(
-        grid.points, keep, config_.plane_count, config_.plane_distance, config_.plane_iterations,
-        config_.plane_min_points, out.counts.plane_points_removed);
-  }
-  out.ms.planes = ms_since(t);
-
-  const Kept kept = compact(grid, keep);
+  const Kept kept = compact(grid, optional_filters(config_, grid, out, t));
   const features::PointGrid search(kept.points, static_cast<float>(config_.fpfh_radius));
   const features::Neighbourhoods nb =
       search.radius_neighbours(static_cast<float>(config_.fpfh_radius), config_.threads);
@@ -152,19 +178,7 @@ FeatureResult FeatureExtractor::extract(const RawCloud& cloud,
   }
   out.ms.colour = ms_since(t);
 
-  std::vector<std::int32_t> row_of_voxel(out.counts.voxels, -1);
-  out.obs.positions.resize(static_cast<Eigen::Index>(rows.size()), 3);
-  out.obs.voxel.resize(rows.size());
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    const Eigen::Vector3d s = kept.points.row(rows[r]).cast<double>().transpose();
-    out.obs.positions.row(static_cast<Eigen::Index>(r)) = (T_map_sensor * s).transpose();
-    out.obs.voxel[r] = kept.voxel[rows[r]];
-    row_of_voxel[kept.voxel[rows[r]]] = static_cast<std::int32_t>(r);
-  }
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (grid.of_raw[i] >= 0) out.point_of_raw[i] = row_of_voxel[grid.of_raw[i]];
-  }
-  out.counts.output_points = rows.size();
+  place_rows(kept, rows, grid, T_map_sensor, out);
   return finish("");
 }
 
