@@ -101,7 +101,7 @@ void run_bag(const rosbag::Bag& bag, const std::string& topic, ros_glue::SlamDri
       if (!driver.process(ros_glue::from_message(*msg), m.size(), *tf, why)) {
         std::fprintf(stderr, "process_bag: frame %zu skipped: %s\n", done, why.c_str());
       }
-    } catch (const std::invalid_argument& e) {
+    } catch (const std::exception& e) {
       std::fprintf(stderr, "process_bag: frame %zu skipped: %s\n", done, e.what());
     }
     const Pipeline* p = driver.pipeline();

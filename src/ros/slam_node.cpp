@@ -129,7 +129,14 @@ void SlamNode::work() {
     if (!wait_for_transforms(frame.cloud)) continue;
     const std::lock_guard<std::mutex> lock(driver_mutex_);
     std::string why;
-    const auto report = driver_.process(frame.cloud, frame.bytes, tf_, why);
+    std::optional<FrameReport> report;
+    try {
+      report = driver_.process(frame.cloud, frame.bytes, tf_, why);
+    } catch (const std::exception& e) {
+      // E.g. a cloud without colour against a map with colour: the frame is skipped after
+      // the motion prediction; the node keeps running.
+      why = e.what();
+    }
     if (!report) {
       ROS_WARN_THROTTLE(5.0, "slam_node: frame skipped: %s", why.c_str());
       continue;
