@@ -5,6 +5,11 @@
 namespace signature_slam {
 namespace {
 
+PipelineConfig validated(const PipelineConfig& config) {
+  config.validate();
+  return config;
+}
+
 // Without odometry the base is predicted to stay put, with a per-frame noise large enough to
 // cover the motion between frames.
 EkfConfig motion_model(const PipelineConfig& config) {
@@ -33,7 +38,7 @@ LandmarkMeasurement measurement(const ClusterSummary& cluster, std::uint64_t lan
 
 Pipeline::Pipeline(const PipelineConfig& config, const Eigen::Isometry3d& T_base_camera,
                    MapStore map)
-    : config_((config.validate(), config)),
+    : config_(validated(config)),
       rng_(static_cast<Rng::result_type>(config.pipeline.seed)),
       features_(config.features),
       sampler_(config.sampler),

@@ -58,7 +58,11 @@ SlamNode::~SlamNode() {
   worker_.join();
   const std::lock_guard<std::mutex> lock(driver_mutex_);
   if (!ros_config_.map_path.empty() && driver_.pipeline() != nullptr) {
-    driver_.pipeline()->map().save(ros_config_.map_path);
+    try {
+      driver_.pipeline()->map().save(ros_config_.map_path);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "slam_node: error: the map was not saved: %s\n", e.what());
+    }
   }
   // Printed directly: after a SIGINT rosconsole may already be shut down.
   std::printf(
