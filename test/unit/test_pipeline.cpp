@@ -1,0 +1,122 @@
+// The pipeline facade (Algorithm 2) on a short simulated sequence: deterministic for a seed,
+// reports that agree with themselves, a pose that follows the truth, ids continuing after a map is
+// saved and reloaded (lifelong), and frames without points handled.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "signature_slam/pipeline.hpp"
+#include "signature_slam/simulator.hpp"
+
+namespace signature_slam {
+namespace {
+
+std::vector<SimulatedFrame> frames(int count) {
+  SimulatorConfig config;
+  config.width = 160;
+  config.height = 120;
+  config.laps = 1;
+  config.frames_per_lap = 100;  // 12.6 cm between frames on the default 2 m loop
+  Rng rng(5);
+  Simulator simulator(config, rng);
+  std::vector<SimulatedFrame> out;
+  SimulatedFrame frame;
+  while (static_cast<int>(out.size()) < count && simulator.next(frame)) {
+    frame.cloud.stamp_ns += 1'000'000'000;
+    out.push_back(frame);
+  }
+  return out;
+}
+
+Eigen::Isometry3d mounting() {
+  SimulatorConfig config;
+  return kinect_mounting(config);
+}
+
+// config/demo.yaml's settings for the simulated room, with a smaller minimum cluster for the
+// 160 x 120 images.
+PipelineConfig config() {
+  PipelineConfig c;
+  c.features.plane_removal = true;
+  c.features.plane_count = 4;
+  c.decision.search_radius = 0.6;
+  c.decision.max_gaussian_w2 = 0.25;
+  c.decision.max_gaussian_kl = 5.0;
+  c.pipeline.min_landmark_points = 10;
+  return c;
+}
+
+TEST(Pipeline, SameSeedSameMapAndPoses) {
+  const auto sequence = frames(8);
+  Pipeline a(config(), mounting());
+  Pipeline b(config(), mounting());
+  for (const SimulatedFrame& f : sequence) {
+    const FrameReport ra = a.process(f.cloud, f.T_odom_base);
+    const FrameReport rb = b.process(f.cloud, f.T_odom_base);
+    EXPECT_TRUE(ra.T_map_base.isApprox(rb.T_map_base, 0.0));
+    EXPECT_EQ(ra.clusters.size(), rb.clusters.size());
+  }
+  const auto la = a.map().all();
+  const auto lb = b.map().all();
+  ASSERT_EQ(la.size(), lb.size());
+  ASSERT_GT(la.size(), 0u);
+  for (std::size_t i = 0; i < la.size(); ++i) {
+    EXPECT_EQ(la[i].id, lb[i].id);
+    EXPECT_EQ(la[i].mean, lb[i].mean);
+  }
+  EXPECT_EQ(a.frames(), sequence.size());
+}
+
+TEST(Pipeline, ReportsAreConsistentAndThePoseFollowsTheTruth) {
+  const auto sequence = frames(8);
+  Pipeline pipeline(config(), mounting());
+  for (const SimulatedFrame& f : sequence) {
+    const FrameReport r = pipeline.process(f.cloud, f.T_odom_base);
+    ASSERT_EQ(r.decisions.size(), r.mapped.size());
+    ASSERT_EQ(r.outcomes.size(), r.decisions.size());
+    for (std::size_t i = 0; i < r.mapped.size(); ++i) {
+      EXPECT_GE(r.clusters[r.mapped[i]].n_points, 10u);
+      EXPECT_EQ(r.outcomes[i].landmark_id, r.decisions[i].landmark_id);
+    }
+    EXPECT_GE(r.ms.total, r.ms.features + r.ms.sampling);
+    // The filter's map frame is the base's start pose: over this short stretch its estimate
+    // stays within 10 cm of the ground truth relative to the start.
+    const Eigen::Isometry3d truth = sequence.front().T_map_base.inverse() * f.T_map_base;
+    EXPECT_LT((r.T_map_base.translation() - truth.translation()).norm(), 0.1);
+  }
+}
+
+TEST(Pipeline, ReloadedMapContinuesItsIds) {
+  const auto sequence = frames(4);
+  Pipeline first(config(), mounting());
+  for (const SimulatedFrame& f : sequence) first.process(f.cloud, f.T_odom_base);
+  const std::string path = ::testing::TempDir() + "/pipeline_lifelong.db";
+  first.map().save(path);
+  Pipeline second(config(), mounting(), MapStore::load(path));
+  EXPECT_EQ(second.map().size(), first.map().size());
+  for (const SimulatedFrame& f : sequence) second.process(f.cloud, f.T_odom_base);
+  EXPECT_GE(second.map().next_id(), first.map().next_id());
+  std::remove(path.c_str());
+}
+
+TEST(Pipeline, FramesWithoutPointsAndWithoutOdometry) {
+  PipelineConfig c = config();
+  c.pipeline.use_odometry = false;
+  Pipeline pipeline(c, mounting());
+  RawCloud empty;
+  empty.width = 4;
+  empty.height = 1;
+  empty.xyz.assign(12, std::numeric_limits<float>::quiet_NaN());
+  empty.stamp_ns = 1'000'000'000;
+  const FrameReport r = pipeline.process(empty, Eigen::Isometry3d::Identity());
+  EXPECT_TRUE(r.clusters.empty());
+  EXPECT_TRUE(r.decisions.empty());
+  EXPECT_EQ(pipeline.map().size(), 0u);
+  c.pipeline.min_landmark_points = 0;
+  EXPECT_THROW(Pipeline(c, mounting()), ConfigError);
+}
+
+}  // namespace
+}  // namespace signature_slam
