@@ -5,6 +5,9 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <vector>
+
+#include "signature_slam/types.hpp"
 
 namespace signature_slam {
 
@@ -17,5 +20,10 @@ Eigen::Vector3f display_colour(const Eigen::VectorXf& probs);
 /// A distinct, repeatable RGB in [0, 1] per cluster id (fully saturated hues a golden angle
 /// apart), for showing clusters.
 Eigen::Vector3f cluster_colour(std::uint64_t id);
+
+/// Packed 0-255 RGB (3 bytes a row) for `rows` observations: each cluster's rows in its
+/// cluster_colour, the others grey at level `unclustered`.
+std::vector<std::uint8_t> cluster_rgb(std::size_t rows, const std::vector<ClusterSummary>& clusters,
+                                      std::uint8_t unclustered);
 
 }  // namespace signature_slam

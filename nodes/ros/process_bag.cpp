@@ -41,12 +41,7 @@ Options read_options(const cli::Args& args) {
   Options options;
   if (args.has("config")) {
     const YamlParamSource source = YamlParamSource::from_file(args.get("config"));
-    std::vector<std::string> known = PipelineConfig::sections();
-    known.push_back(RosConfig::kSection);
-    for (const std::string& section : source.sections()) {
-      require(std::find(known.begin(), known.end(), section) != known.end(), section,
-              "unknown section in " + args.get("config"));
-    }
+    ros_glue::require_known_sections(source.sections(), "", args.get("config"));
     options.pipeline = load_pipeline_config(source);
     load_config(source, options.ros);
   }

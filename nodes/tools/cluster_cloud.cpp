@@ -24,15 +24,6 @@ const char* const kUsage =
     "  label is an object; points the pipeline dropped count as one extra cluster. --out writes\n"
     "  the output points coloured by cluster. The last line is one JSON object.\n";
 
-void colour_by_cluster(FeatureResult& result, const std::vector<ClusterSummary>& clusters) {
-  result.rgb.assign(3 * result.obs.size(), 60);
-  for (const ClusterSummary& cluster : clusters) {
-    const Eigen::Vector3f c = 255.0f * cluster_colour(cluster.id);
-    for (const std::uint32_t row : cluster.point_indices)
-      for (int k = 0; k < 3; ++k) result.rgb[3 * row + k] = static_cast<std::uint8_t>(c(k));
-  }
-}
-
 int run(const cli::Args& args) {
   PipelineConfig config;
   if (args.has("config"))
@@ -62,7 +53,7 @@ int run(const cli::Args& args) {
     out.add("evaluated_voxels", s.voxels).add("clusters_on_objects", s.clusters);
   }
   if (args.has("out")) {
-    colour_by_cluster(features, clustering.clusters);
+    features.rgb = cluster_rgb(features.obs.size(), clustering.clusters, 60);
     save_features_pcd(args.get("out"), features);
   }
   out.add("ms", ms);

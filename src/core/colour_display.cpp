@@ -33,4 +33,16 @@ Eigen::Vector3f cluster_colour(std::uint64_t id) {
   return sextant[static_cast<int>(hue) % 6];
 }
 
+std::vector<std::uint8_t> cluster_rgb(std::size_t rows, const std::vector<ClusterSummary>& clusters,
+                                      std::uint8_t unclustered) {
+  std::vector<std::uint8_t> rgb(3 * rows, unclustered);
+  for (const ClusterSummary& cluster : clusters) {
+    const Eigen::Vector3f c = 255.0f * cluster_colour(cluster.id);
+    for (const std::uint32_t row : cluster.point_indices)
+      for (int k = 0; k < 3; ++k)
+        rgb.at(3 * std::size_t{row} + k) = static_cast<std::uint8_t>(c(k));
+  }
+  return rgb;
+}
+
 }  // namespace signature_slam

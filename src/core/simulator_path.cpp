@@ -46,27 +46,32 @@ LoopPath LoopPath::through(const std::vector<Eigen::Vector2d>& waypoints) {
   return path;
 }
 
+namespace {
+
+// The four knots around segment floor(u) of a closed loop and the position t in [0, 1) on it.
+struct Segment {
+  Eigen::Vector2d p0, p1, p2, p3;
+  double t;
+};
+
+Segment segment(const std::vector<Eigen::Vector2d>& knots, double u) {
+  const std::size_t n = knots.size();
+  const auto i = static_cast<std::size_t>(std::floor(u));
+  return {knots[(i + n - 1) % n], knots[i % n], knots[(i + 1) % n], knots[(i + 2) % n],
+          u - static_cast<double>(i)};
+}
+
+}  // namespace
+
 // Uniform closed Catmull-Rom: segment i runs from knot i to knot i + 1 (indices modulo n).
 Eigen::Vector2d LoopPath::point(double u) const {
-  const std::size_t n = knots_.size();
-  const auto i = static_cast<std::size_t>(std::floor(u));
-  const double t = u - static_cast<double>(i);
-  const Eigen::Vector2d& p0 = knots_[(i + n - 1) % n];
-  const Eigen::Vector2d& p1 = knots_[i % n];
-  const Eigen::Vector2d& p2 = knots_[(i + 1) % n];
-  const Eigen::Vector2d& p3 = knots_[(i + 2) % n];
+  const auto [p0, p1, p2, p3, t] = segment(knots_, u);
   return 0.5 * (2.0 * p1 + (p2 - p0) * t + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t * t +
                 (3.0 * p1 - p0 - 3.0 * p2 + p3) * t * t * t);
 }
 
 Eigen::Vector2d LoopPath::tangent(double u) const {
-  const std::size_t n = knots_.size();
-  const auto i = static_cast<std::size_t>(std::floor(u));
-  const double t = u - static_cast<double>(i);
-  const Eigen::Vector2d& p0 = knots_[(i + n - 1) % n];
-  const Eigen::Vector2d& p1 = knots_[i % n];
-  const Eigen::Vector2d& p2 = knots_[(i + 1) % n];
-  const Eigen::Vector2d& p3 = knots_[(i + 2) % n];
+  const auto [p0, p1, p2, p3, t] = segment(knots_, u);
   return 0.5 * ((p2 - p0) + 2.0 * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t +
                 3.0 * (3.0 * p1 - p0 - 3.0 * p2 + p3) * t * t);
 }

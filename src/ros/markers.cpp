@@ -80,12 +80,7 @@ sensor_msgs::PointCloud2 cluster_points(const FrameReport& report, const std::st
   cloud.xyz.resize(3 * static_cast<std::size_t>(positions.rows()));
   for (Eigen::Index i = 0; i < positions.rows(); ++i)
     for (int k = 0; k < 3; ++k) cloud.xyz[3 * i + k] = static_cast<float>(positions(i, k));
-  cloud.rgb.assign(cloud.xyz.size(), 90);
-  for (const ClusterSummary& cluster : report.clusters) {
-    const Eigen::Vector3f c = 255.0f * cluster_colour(cluster.id);
-    for (const std::uint32_t row : cluster.point_indices)
-      for (int k = 0; k < 3; ++k) cloud.rgb[3 * row + k] = static_cast<std::uint8_t>(c(k));
-  }
+  cloud.rgb = cluster_rgb(cloud.size(), report.clusters, 90);
   return to_message(cloud);
 }
 

@@ -24,12 +24,8 @@ std::vector<std::string> private_sections(const ros::NodeHandle& pnh) {
 }  // namespace
 
 RosConfig load_node_config(const ros::NodeHandle& pnh) {
-  std::vector<std::string> known = PipelineConfig::sections();
-  known.push_back(RosConfig::kSection);
-  for (const std::string& section : private_sections(pnh)) {
-    require(std::find(known.begin(), known.end(), section) != known.end(), pnh.resolveName(section),
-            "unknown parameter section");
-  }
+  require_known_sections(private_sections(pnh), pnh.getNamespace() + "/",
+                         "the node's private parameters");
   RosConfig config;
   load_config(RosParamSource(pnh), config);
   return config;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "signature_slam/config.hpp"
 
@@ -46,5 +47,10 @@ struct RosConfig {
     v("path_max_poses", path_max_poses);
   }
 };
+
+/// Throws ConfigError "<prefix><section>: unknown section in <origin>" for the first of
+/// `present` that is neither a pipeline section nor "ros".
+void require_known_sections(const std::vector<std::string>& present, const std::string& prefix,
+                            const std::string& origin);
 
 }  // namespace signature_slam::ros_glue
