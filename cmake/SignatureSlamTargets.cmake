@@ -6,11 +6,12 @@ function(signature_slam_strict target)
                                            -Wnon-virtual-dtor -Wconversion -Wno-sign-conversion)
 endfunction()
 
-# Where the tests find the shared real data unless SIGNATURE_SLAM_DATA is set at run time.
-# (Resolved through CMakeLists.txt: in the catkin workspace the package folder holds links.)
-get_filename_component(_signature_slam_real_root "${PROJECT_SOURCE_DIR}/CMakeLists.txt" REALPATH)
-get_filename_component(_signature_slam_real_root "${_signature_slam_real_root}" DIRECTORY)
-get_filename_component(SIGNATURE_SLAM_DEFAULT_DATA_DIR "${_signature_slam_real_root}/../shared/data"
+# The repository itself, and where the tests find the shared real data unless SIGNATURE_SLAM_DATA
+# is set at run time. (Resolved through CMakeLists.txt: in the catkin workspace the package
+# folder holds links.)
+get_filename_component(SIGNATURE_SLAM_REPO_ROOT "${PROJECT_SOURCE_DIR}/CMakeLists.txt" REALPATH)
+get_filename_component(SIGNATURE_SLAM_REPO_ROOT "${SIGNATURE_SLAM_REPO_ROOT}" DIRECTORY)
+get_filename_component(SIGNATURE_SLAM_DEFAULT_DATA_DIR "${SIGNATURE_SLAM_REPO_ROOT}/../shared/data"
                        ABSOLUTE)
 
 # One executable per source file, named after it (rosrun signature_slam <name>).

@@ -59,6 +59,14 @@ if(NOT SIGNATURE_SLAM_CORE_ONLY)
            COMMAND bash ${PROJECT_SOURCE_DIR}/test/rviz/rviz_screenshot_test.sh
                    ${CMAKE_CURRENT_BINARY_DIR}/rviz_screenshot)
   set_tests_properties(rviz_screenshot PROPERTIES TIMEOUT 600)
+  # evaluate_trajectory against evo_ape / evo_rpe on the TUM trajectories (test/evo), with the evo
+  # that scripts/setup installs in the repository's build/venv.
+  add_test(NAME evo_crosscheck
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/evo/evo_crosscheck.py
+                   --tool $<TARGET_FILE:evaluate_trajectory>
+                   --venv ${SIGNATURE_SLAM_REPO_ROOT}/build/venv
+                   --default-data ${SIGNATURE_SLAM_DEFAULT_DATA_DIR})
+  set_tests_properties(evo_crosscheck PROPERTIES TIMEOUT 300)
   find_package(rostest REQUIRED)
   file(GLOB _rostests CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/test/rostest/*.test")
   foreach(launch ${_rostests})

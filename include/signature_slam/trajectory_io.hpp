@@ -35,6 +35,9 @@ Trajectory read_tum(std::istream& in, const std::string& origin);
 /// Reads a TUM file; a file that cannot be opened is a TrajectoryFormatError naming it.
 Trajectory read_tum(const std::string& path);
 
+/// A stamp as exact decimal seconds with nine decimals ("1305031102.160407000").
+std::string format_stamp(StampNs ns);
+
 /// Writes TUM text: stamps as exact decimal seconds, coordinates with 17 significant digits
 /// (so doubles round-trip), a header comment first.
 void write_tum(std::ostream& out, const Trajectory& trajectory);

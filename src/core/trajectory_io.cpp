@@ -73,6 +73,8 @@ StampedPose parse_line(const std::string& text, const std::string& origin, std::
   return out;
 }
 
+}  // namespace
+
 std::string format_stamp(StampNs ns) {
   const bool negative = ns < 0;
   const StampNs a = negative ? -ns : ns;
@@ -81,8 +83,6 @@ std::string format_stamp(StampNs ns) {
                 static_cast<long long>(a / kNsPerS), static_cast<long long>(a % kNsPerS));
   return buf;
 }
-
-}  // namespace
 
 Trajectory read_tum(std::istream& in, const std::string& origin) {
   Trajectory out;

@@ -93,6 +93,12 @@ TEST(TrajectoryIo, ReadsTheRealTumFiles) {
                   .isApprox(-q.normalized().coeffs(), 1e-9));
 }
 
+TEST(TrajectoryIo, StampsFormatAsExactDecimalSeconds) {
+  EXPECT_EQ(format_stamp(1305031102160407000), "1305031102.160407000");
+  EXPECT_EQ(format_stamp(7), "0.000000007");
+  EXPECT_EQ(format_stamp(-1500000000), "-1.500000000");
+}
+
 TEST(TrajectoryIo, CommentsBlankLinesAndCrLfAreAccepted) {
   std::istringstream in(
       "# header\n\n  \n1 0 0 0 0 0 0 1\r\n  # indented comment\n2.5 1 2 3 0 0 0 1\n");
