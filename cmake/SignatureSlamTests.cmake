@@ -67,6 +67,12 @@ if(NOT SIGNATURE_SLAM_CORE_ONLY)
                    --venv ${SIGNATURE_SLAM_REPO_ROOT}/build/venv
                    --default-data ${SIGNATURE_SLAM_DEFAULT_DATA_DIR})
   set_tests_properties(evo_crosscheck PROPERTIES TIMEOUT 300)
+  # scripts/benchmark.py end to end on tiny sequences (plots to the build folder, no doc update).
+  add_test(NAME benchmark_smoke
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/benchmark.py --quick
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/benchmark_smoke)
+  set_tests_properties(benchmark_smoke PROPERTIES TIMEOUT 600 ENVIRONMENT
+                       "PATH=${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}:$ENV{PATH}")
   find_package(rostest REQUIRED)
   file(GLOB _rostests CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/test/rostest/*.test")
   foreach(launch ${_rostests})

@@ -17,15 +17,15 @@ sampler:
   ess_fraction: 0.5    # fraction of L; resample when ESS < ess_fraction * L
   threads: 2           # threads over particles; output does not depend on it
 decision:
-  search_radius: 0.25          # m, gate: landmarks whose mean is farther from the cluster mean are never candidates
+  search_radius: 0.6           # m, gate: landmarks whose mean is farther from the cluster mean are never candidates
   use_gaussian_kl: true        # switch, gate on KL(N_o || N_l)
-  max_gaussian_kl: 2.0         # nats, threshold on KL(N_o || N_l)
+  max_gaussian_kl: 5.0         # nats, threshold on KL(N_o || N_l)
   use_gaussian_w2: true        # switch, gate on the 2-Wasserstein distance
-  max_gaussian_w2: 0.1         # m, threshold on W2(N_o, N_l)
+  max_gaussian_w2: 0.25        # m, threshold on W2(N_o, N_l)
   use_exponential_kl: true     # switch, gate on KL(Exp_o || Exp_l)
-  max_exponential_kl: 0.5      # nats, threshold on KL(Exp_o || Exp_l)
+  max_exponential_kl: 1.5      # nats, threshold on KL(Exp_o || Exp_l)
   use_exponential_h2: true     # switch, gate on the squared Hellinger distance of the angles
-  max_exponential_h2: 0.15     # dimensionless in (0, 1], threshold on H^2(Exp_o, Exp_l)
+  max_exponential_h2: 0.4      # dimensionless in (0, 1], threshold on H^2(Exp_o, Exp_l)
   use_categorical_kl: true     # switch, gate on KL(Cat_o || Cat_l) (ignored without colour)
   max_categorical_kl: 0.5      # nats, threshold on KL(Cat_o || Cat_l)
   weight_gaussian_kl: 1.0      # dimensionless >= 0, score weight of KL(N) / max_gaussian_kl
@@ -45,6 +45,7 @@ ekf:
   odom_rot_per_m: 0.02       # rad/m: rotation noise std per metre travelled
   meas_floor: 0.01           # m: sensor noise std of a landmark position at depth 0 (> 0)
   meas_depth_coeff: 1.425e-3  # 1/m: sensor std growth with depth^2 (Kinect: 1.425e-3 z^2 m)
+  meas_view_share: 0.25       # dimensionless: share of the cluster spread added to its noise (partial views)
   gate_chi2: 11.345          # dimensionless: Mahalanobis^2 gate on an association (chi2, 3 dof, 99 %)
   max_active_landmarks: 500  # landmarks: cap on the landmarks in the filter state
   eviction_age_s: 60.0       # s: a landmark unseen this long leaves the state (re-enters when re-observed)
@@ -52,6 +53,7 @@ ekf:
 pipeline:
   seed: 1                    # integer: seed of the one random generator of a run
   min_landmark_points: 30    # points: smaller clusters are shown but never become landmarks
+  max_landmark_std: 0.3      # m: clusters with a larger std along their longest axis (walls, floor) are never mapped
   use_odometry: true         # switch: false runs a constant-pose motion model (no odometry tf)
   no_odometry_trans: 0.05    # m: translation noise std per frame when use_odometry is false
   no_odometry_rot: 0.05      # rad: rotation noise std per frame when use_odometry is false
@@ -74,7 +76,7 @@ features:
   outlier_removal: false    # switch, statistical outlier removal after the voxel grid
   outlier_mean_k: 20        # points, neighbours of the mean-distance statistic
   outlier_stddev: 1.0       # standard deviations, mean-distance rejection threshold
-  plane_removal: false      # switch, remove dominant planes (floor, walls, table) with RANSAC
+  plane_removal: true       # switch, remove dominant planes (floor, walls, table) with RANSAC
   plane_count: 1            # planes, at most this many removed, largest first
   plane_distance: 0.02      # m, RANSAC inlier distance to the plane
   plane_iterations: 200     # iterations, RANSAC per plane

@@ -36,18 +36,20 @@ struct DecisionConfig {
   static constexpr const char* kSection = "decision";
 
   // Gating: a landmark farther than this from the cluster mean is never a candidate.
-  double search_radius = 0.25;  // m, about 8 voxels of the default 3 cm grid
+  // Wide enough for the drift of a partly seen object's mean between views plus the pose error
+  // before a loop closes (measured on the simulated room, BENCHMARKS.md).
+  double search_radius = 0.6;  // m, 20 voxels of the default 3 cm grid
   // Per-divergence thresholds and their switches (a candidate must pass every enabled one).
-  bool use_gaussian_kl = true;       // switch
-  double max_gaussian_kl = 2.0;      // nats, KL(N_o || N_l)
-  bool use_gaussian_w2 = true;       // switch
-  double max_gaussian_w2 = 0.1;      // m, W2(N_o, N_l)
-  bool use_exponential_kl = true;    // switch
-  double max_exponential_kl = 0.5;   // nats; lambda ratio about 2.8 at the limit
-  bool use_exponential_h2 = true;    // switch
-  double max_exponential_h2 = 0.15;  // dimensionless in (0, 1]; lambda ratio about 3.2
-  bool use_categorical_kl = true;    // switch; ignored for frames without colour
-  double max_categorical_kl = 0.5;   // nats, KL(Cat_o || Cat_l)
+  bool use_gaussian_kl = true;      // switch
+  double max_gaussian_kl = 5.0;     // nats, KL(N_o || N_l)
+  bool use_gaussian_w2 = true;      // switch
+  double max_gaussian_w2 = 0.25;    // m, W2(N_o, N_l); a half-seen 0.7 m object is about 0.2
+  bool use_exponential_kl = true;   // switch
+  double max_exponential_kl = 1.5;  // nats; lambda ratio about 3.9 at the limit
+  bool use_exponential_h2 = true;   // switch
+  double max_exponential_h2 = 0.4;  // dimensionless in (0, 1]; lambda ratio 9 at the limit
+  bool use_categorical_kl = true;   // switch; ignored for frames without colour
+  double max_categorical_kl = 0.5;  // nats, KL(Cat_o || Cat_l)
   // Weights of the combined score (enabled divergences only, each in units of its threshold).
   double weight_gaussian_kl = 1.0;     // dimensionless, >= 0
   double weight_gaussian_w2 = 1.0;     // dimensionless, >= 0

@@ -37,9 +37,12 @@ struct EkfConfig {
   double odom_rot_per_m = 0.02;        // rad/m, rotation noise std per metre travelled
   double meas_floor = 0.01;            // m, sensor noise std of a landmark position at depth 0
   double meas_depth_coeff = 1.425e-3;  // 1/m, std growth with depth^2 (Kinect: 1.425e-3 z^2)
-  double gate_chi2 = 11.345;           // dimensionless, Mahalanobis^2 gate (chi2, 3 dof, 99 %)
-  int max_active_landmarks = 500;      // landmarks, cap on the landmarks in the state
-  double eviction_age_s = 60.0;        // s, a landmark unseen this long leaves the state
+  // A cluster's mean is that of the object's visible part, which moves with the viewpoint by up
+  // to the object's extent: this share of the cluster's spread is added to the noise.
+  double meas_view_share = 0.25;   // dimensionless, >= 0, weight of the spread in the noise
+  double gate_chi2 = 11.345;       // dimensionless, Mahalanobis^2 gate (chi2, 3 dof, 99 %)
+  int max_active_landmarks = 500;  // landmarks, cap on the landmarks in the state
+  double eviction_age_s = 60.0;    // s, a landmark unseen this long leaves the state
 
   PoseModel model() const { return pose_model == "6dof" ? PoseModel::kSixDof : PoseModel::kPlanar; }
 
@@ -54,6 +57,7 @@ struct EkfConfig {
     require(odom_rot_per_m >= 0.0, "ekf/odom_rot_per_m", "must be >= 0");
     require(meas_floor > 0.0, "ekf/meas_floor", "must be > 0");
     require(meas_depth_coeff >= 0.0, "ekf/meas_depth_coeff", "must be >= 0");
+    require(meas_view_share >= 0.0, "ekf/meas_view_share", "must be >= 0");
     require(gate_chi2 > 0.0, "ekf/gate_chi2", "must be > 0");
     require(max_active_landmarks >= 1, "ekf/max_active_landmarks", "must be >= 1");
     require(eviction_age_s > 0.0, "ekf/eviction_age_s", "must be > 0");
@@ -70,6 +74,7 @@ struct EkfConfig {
     v("odom_rot_per_m", odom_rot_per_m);
     v("meas_floor", meas_floor);
     v("meas_depth_coeff", meas_depth_coeff);
+    v("meas_view_share", meas_view_share);
     v("gate_chi2", gate_chi2);
     v("max_active_landmarks", max_active_landmarks);
     v("eviction_age_s", eviction_age_s);

@@ -73,7 +73,8 @@ InverseJacobians inverse_jacobians(PoseModel model, const Eigen::Isometry3d& T_m
 /// (Khoshelham & Elberink 2012 give 1.425e-3 z^2 m for the Kinect).
 double sensor_noise_std(const EkfConfig& cfg, double depth);
 
-/// Noise of a cluster mean in its own frame: spread / n_points + sensor_noise_std^2 I.
+/// Noise of a cluster mean in its own frame:
+///   (meas_view_share + 1 / n_points) spread + sensor_noise_std^2 I.
 Eigen::Matrix3d measurement_noise(const EkfConfig& cfg, const Eigen::Matrix3d& spread,
                                   std::size_t n_points, double depth);
 

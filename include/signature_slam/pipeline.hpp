@@ -20,8 +20,10 @@ namespace signature_slam {
 /// Settings of the pipeline itself (the modules have their own sections).
 struct PipelineOptions {
   static constexpr const char* kSection = "pipeline";
-  int seed = 1;                     // integer, seed of the one random generator of the run
-  int min_landmark_points = 30;     // points, smaller clusters are shown but never mapped
+  int seed = 1;                  // integer, seed of the one random generator of the run
+  int min_landmark_points = 30;  // points, smaller clusters are shown but never mapped
+  // A wall or floor segment is not a landmark: the mean of its visible part slides with the view.
+  double max_landmark_std = 0.3;    // m, clusters whose largest axis std is above are not mapped
   bool use_odometry = true;         // switch, false: constant-pose motion model (no odometry)
   double no_odometry_trans = 0.05;  // m, translation noise std per frame without odometry
   double no_odometry_rot = 0.05;    // rad, rotation noise std per frame without odometry
@@ -31,6 +33,7 @@ struct PipelineOptions {
   void visit(V&& v) {
     v("seed", seed);
     v("min_landmark_points", min_landmark_points);
+    v("max_landmark_std", max_landmark_std);
     v("use_odometry", use_odometry);
     v("no_odometry_trans", no_odometry_trans);
     v("no_odometry_rot", no_odometry_rot);
@@ -97,7 +100,8 @@ class Pipeline {
  private:
   void predict(const Eigen::Isometry3d& T_odom_base, StampNs stamp);
   std::vector<ClusterSummary> mappable(FrameReport& report) const;
-  void correct(FrameReport& report, const Eigen::Isometry3d& T_map_camera);
+  void correct(FrameReport& report, const std::vector<ClusterSummary>& mapped,
+               const Eigen::Isometry3d& T_map_camera);
 
   PipelineConfig config_;
   Rng rng_;

@@ -25,12 +25,15 @@ using ros_glue::RosConfig;
 
 const char* const kUsage =
     "usage: process_bag --bag FILE [--config YAML] [--cloud-topic T] [--map OUT.db]\n"
-    "                   [--trajectory OUT.txt] [--stats OUT.json]\n"
+    "                   [--trajectory OUT.txt] [--odometry OUT.txt] [--stats OUT.json]\n"
     "  Runs the pipeline over every cloud of the bag (no roscore needed), with odometry and\n"
     "  camera extrinsics from the bag's /tf and /tf_static. --config reads every section of a\n"
     "  parameter file (config/default.yaml); --cloud-topic overrides ros/cloud_topic. Writes the\n"
-    "  map (SQLite), the trajectory of the base in the map frame (TUM: t x y z qx qy qz qw) and\n"
-    "  per-frame statistics. The last line is one JSON object with the run's figures.\n";
+    "  map (SQLite), the trajectory of the base in the map frame (TUM: t x y z qx qy qz qw), the\n"
+    "  odometry's dead reckoning (T_odom_base, TUM) and per-frame statistics. The last line is "
+    "one\n"
+    "  JSON object with the run's figures; for clouds with a 'label' field (simulate_bag) it has\n"
+    "  the association scores too (association_evaluation.hpp).\n";
 
 struct Options {
   PipelineConfig pipeline;
@@ -141,6 +144,14 @@ cli::JsonObject summary(const ros_glue::SlamDriver& driver, std::size_t map_byte
       "compression_ratio",
       map_bytes ? static_cast<double>(stats.raw_bytes()) / static_cast<double>(map_bytes) : 0.0);
   out.add("ms", ms);
+  if (const AssociationScores* a = driver.association()) {
+    cli::JsonObject scores;
+    scores.add("precision", a->precision()).add("duplicates", a->duplicate_share());
+    scores.add("revisits", a->revisits).add("duplicate_revisits", a->duplicate_revisits);
+    scores.add("revisit_matches", a->revisit_matches).add("correct_matches", a->correct_matches);
+    scores.add("objects", a->objects).add("object_landmarks", a->object_landmarks);
+    out.add("association", scores);
+  }
   return out;
 }
 
@@ -167,6 +178,7 @@ int run(const cli::Args& args) {
   const std::size_t map_bytes = std::filesystem::file_size(map_path);
   if (!args.has("map")) std::filesystem::remove(map_path);
   if (args.has("trajectory")) write_tum(args.get("trajectory"), driver.trajectory());
+  if (args.has("odometry")) write_tum(args.get("odometry"), driver.odometry());
   if (args.has("stats")) write_stats(args.get("stats"), driver.statistics());
   std::printf("%s\n", summary(driver, map_bytes).str().c_str());
   return 0;
@@ -181,7 +193,7 @@ int main(int argc, char** argv) {
       std::fputs(kUsage, stdout);
       return 0;
     }
-    args.allow_only({"bag", "config", "cloud-topic", "map", "trajectory", "stats"});
+    args.allow_only({"bag", "config", "cloud-topic", "map", "trajectory", "odometry", "stats"});
     return run(args);
   });
 }

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "signature_slam/colour_display.hpp"
 #include "signature_slam/map_store.hpp"
 
 namespace {
@@ -25,7 +26,8 @@ constexpr const char* kUsage =
     "info prints a summary whose last line is one line of JSON (landmarks, file_bytes,\n"
     "bytes_per_landmark, schema_version, colour_bins, next_id, bbox); export writes every\n"
     "landmark (id, stamps in ns, observations, weight, mean in m, covariance upper triangle in\n"
-    "m^2, lambda, colour probabilities) to stdout or --out.\n";
+    "m^2, lambda, colour probabilities; JSON also display_rgb in [0, 1], the colour rviz shows)\n"
+    "to stdout or --out.\n";
 
 // Shortest text that reads back as the same float (9 significant digits).
 std::string num(double v) {
@@ -118,7 +120,8 @@ void write_json(const MapStore& map, std::ostream& out) {
     for (Eigen::Index j = 0; j < lm.colour_probs.size(); ++j) {
       out << (j ? "," : "") << num(lm.colour_probs[j]);
     }
-    out << "]}";
+    out << "],\"display_rgb\":"
+        << vec3(signature_slam::display_colour(lm.colour_probs).cast<double>()) << "}";
     first = false;
   }
   out << "\n]}\n";

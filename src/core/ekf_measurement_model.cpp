@@ -76,7 +76,8 @@ double sensor_noise_std(const EkfConfig& cfg, double depth) {
 Eigen::Matrix3d measurement_noise(const EkfConfig& cfg, const Eigen::Matrix3d& spread,
                                   std::size_t n_points, double depth) {
   const double s = sensor_noise_std(cfg, depth);
-  return spread / static_cast<double>(n_points) + s * s * Eigen::Matrix3d::Identity();
+  return (cfg.meas_view_share + 1.0 / static_cast<double>(n_points)) * spread +
+         s * s * Eigen::Matrix3d::Identity();
 }
 
 }  // namespace signature_slam::ekf

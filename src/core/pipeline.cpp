@@ -1,5 +1,7 @@
 #include "signature_slam/pipeline.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include "signature_slam/stopwatch.hpp"
 
 namespace signature_slam {
@@ -32,6 +34,13 @@ LandmarkMeasurement measurement(const ClusterSummary& cluster, std::uint64_t lan
   m.n_points = cluster.n_points;
   m.frame = MeasurementFrame::kCamera;
   return m;
+}
+
+// The variance along a covariance's longest axis (its largest eigenvalue).
+double largest_variance(const Eigen::Matrix3d& sigma) {
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(sigma, Eigen::EigenvaluesOnly)
+      .eigenvalues()
+      .maxCoeff();
 }
 
 }  // namespace
@@ -67,11 +76,12 @@ FrameReport Pipeline::process(const RawCloud& cloud, const Eigen::Isometry3d& T_
   report.ms.sampling = watch.ms();
 
   watch = Stopwatch();
-  report.decisions = decision_.process(mappable(report), cloud.stamp_ns);  // lines 5-12
+  const std::vector<ClusterSummary> mapped = mappable(report);
+  report.decisions = decision_.process(mapped, cloud.stamp_ns);  // lines 5-12
   report.ms.decision = watch.ms();
 
   watch = Stopwatch();
-  correct(report, T_map_camera);  // the matched and new landmarks update the EKF
+  correct(report, mapped, T_map_camera);  // the matched and new landmarks update the EKF
   report.ms.ekf += watch.ms();
 
   report.T_map_base = ekf_.T_map_base();
@@ -89,18 +99,22 @@ void Pipeline::predict(const Eigen::Isometry3d& T_odom_base, StampNs stamp) {
   T_odom_base_ = odometry;
 }
 
+// The clusters that become landmarks: enough points, and compact (not a wall or the floor).
 std::vector<ClusterSummary> Pipeline::mappable(FrameReport& report) const {
   std::vector<ClusterSummary> out;
   const auto min_points = static_cast<std::size_t>(config_.pipeline.min_landmark_points);
+  const double max_variance = config_.pipeline.max_landmark_std * config_.pipeline.max_landmark_std;
   for (std::size_t i = 0; i < report.clusters.size(); ++i) {
-    if (report.clusters[i].n_points < min_points) continue;
+    const ClusterSummary& c = report.clusters[i];
+    if (c.n_points < min_points || largest_variance(c.sigma) > max_variance) continue;
     report.mapped.push_back(i);
-    out.push_back(report.clusters[i]);
+    out.push_back(c);
   }
   return out;
 }
 
-void Pipeline::correct(FrameReport& report, const Eigen::Isometry3d& T_map_camera) {
+void Pipeline::correct(FrameReport& report, const std::vector<ClusterSummary>& mapped,
+                       const Eigen::Isometry3d& T_map_camera) {
   // A matched landmark the filter holds is an update; a new one, or one the filter never held
   // (a landmark of an earlier session, or evicted), enters through the inverse model.
   std::vector<LandmarkMeasurement> batch[2];
@@ -108,8 +122,7 @@ void Pipeline::correct(FrameReport& report, const Eigen::Isometry3d& T_map_camer
   for (std::size_t i = 0; i < report.decisions.size(); ++i) {
     const ClusterDecision& decision = report.decisions[i];
     const int add = (decision.is_new || !ekf_.has_landmark(decision.landmark_id)) ? 1 : 0;
-    batch[add].push_back(
-        measurement(report.clusters[report.mapped[i]], decision.landmark_id, T_map_camera));
+    batch[add].push_back(measurement(mapped[i], decision.landmark_id, T_map_camera));
     index[add].push_back(i);
   }
   const EkfFrameResult results[2] = {ekf_.update(report.stamp_ns, batch[0]),

@@ -36,8 +36,15 @@ inline void expect_finite(const FeatureResult& r) {
 }
 
 // Small leaf and radii so that synthetic patches stay small.
-inline FeaturesConfig small_config() {
+/// The defaults without plane removal: for tests that look at planes (a table, a synthetic plane).
+inline FeaturesConfig keep_planes() {
   FeaturesConfig config;
+  config.plane_removal = false;
+  return config;
+}
+
+inline FeaturesConfig small_config() {
+  FeaturesConfig config = keep_planes();
   config.leaf = 0.02;
   config.normal_radius = 0.05;
   config.fpfh_radius = 0.08;

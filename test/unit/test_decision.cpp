@@ -60,20 +60,20 @@ TEST(Decision, SamePlaceDifferentColourBecomesNewLandmark) {
 
 TEST(Decision, ObjectMovedBeyondTheGateBecomesNewLandmark) {
   // Figure 14, pictures 3-4: the same folder moved. Within the gate and the W2 threshold it is
-  // the same landmark; 0.4 m away (gate 0.25 m) no landmark is even a candidate.
+  // the same landmark; 0.8 m away (gate 0.6 m) no landmark is even a candidate.
   MapStore map;
   DecisionLayer layer(DecisionConfig{}, map);
   const std::uint64_t id = layer.process({cluster(kPlace, kYellow)}, 1)[0].landmark_id;
-  // Moved 0.2 m: inside the gate, but W2 = 0.2 m (same shape) exceeds max_gaussian_w2 = 0.1 m
-  // (and KL = 1/2 0.2^2 / 0.05^2 = 8 nats exceeds max_gaussian_kl = 2).
-  const auto shifted = layer.process({cluster(kPlace + Eigen::Vector3d(0, 0, -0.2), kYellow)}, 2);
+  // Moved 0.3 m: inside the gate, but W2 = 0.3 m (same shape) exceeds max_gaussian_w2 = 0.25 m
+  // (and KL = 1/2 0.3^2 / 0.05^2 = 18 nats exceeds max_gaussian_kl = 5).
+  const auto shifted = layer.process({cluster(kPlace + Eigen::Vector3d(0, 0, -0.3), kYellow)}, 2);
   EXPECT_TRUE(shifted[0].is_new);
   EXPECT_EQ(shifted[0].candidates, 1u);
-  EXPECT_NEAR(shifted[0].divergences.gaussian_w2, 0.2, 1e-6);
+  EXPECT_NEAR(shifted[0].divergences.gaussian_w2, 0.3, 1e-6);
   const auto near = layer.process({cluster(kPlace + Eigen::Vector3d(0, 0.02, 0), kYellow)}, 3);
   EXPECT_EQ(near[0].landmark_id, id);
-  EXPECT_EQ(near[0].candidates, 2u);  // the shifted landmark is 0.201 m away, inside the gate
-  const auto moved = layer.process({cluster(kPlace + Eigen::Vector3d(0.4, 0, 0), kYellow)}, 4);
+  EXPECT_EQ(near[0].candidates, 2u);  // the shifted landmark is 0.301 m away, inside the gate
+  const auto moved = layer.process({cluster(kPlace + Eigen::Vector3d(0.8, 0, 0), kYellow)}, 4);
   EXPECT_TRUE(moved[0].is_new);
   EXPECT_EQ(moved[0].candidates, 0u);
   EXPECT_EQ(moved[0].compared_id, 0u);

@@ -130,14 +130,15 @@ TEST(EkfNoise, OdometryNoiseGrowsWithDistanceAndRotation) {
   EXPECT_NEAR(Q0(5, 5), 0.002 * 0.002, 1e-18);
 }
 
-TEST(EkfNoise, MeasurementNoiseIsSpreadOverCountPlusDepthFloor) {
+TEST(EkfNoise, MeasurementNoiseIsViewShareAndSpreadOverCountPlusDepthFloor) {
   const EkfConfig cfg;
   // At 2 m: sigma = 0.01 + 1.425e-3 * 4 = 0.0157 m.
   EXPECT_NEAR(sensor_noise_std(cfg, 2.0), 0.0157, 1e-15);
   const Eigen::Matrix3d spread = Eigen::Vector3d(0.04, 0.09, 0.01).asDiagonal();
   const Eigen::Matrix3d R = measurement_noise(cfg, spread, 100, 2.0);
-  EXPECT_NEAR(R(0, 0), 0.04 / 100 + 0.0157 * 0.0157, 1e-15);
-  EXPECT_NEAR(R(1, 1), 0.09 / 100 + 0.0157 * 0.0157, 1e-15);
+  // (meas_view_share 0.25 + 1 / 100) spread + sigma^2.
+  EXPECT_NEAR(R(0, 0), 0.26 * 0.04 + 0.0157 * 0.0157, 1e-15);
+  EXPECT_NEAR(R(1, 1), 0.26 * 0.09 + 0.0157 * 0.0157, 1e-15);
   EXPECT_NEAR(R(0, 2), 0.0, 1e-18);
   // The floor grows roughly with depth^2: 4 m vs 1 m.
   EXPECT_GT(sensor_noise_std(cfg, 4.0), 2.0 * sensor_noise_std(cfg, 1.0));

@@ -154,9 +154,10 @@ TEST(EkfSlam, CameraAndBaseFrameMeasurementsAgree) {
   EXPECT_TRUE(via_camera.landmark_position(4).isApprox(via_base.landmark_position(4), 1e-12));
   // The depth floor uses the camera depth 2.5 m: sigma = 0.01 + 1.425e-3 * 6.25.
   const double s = 0.01 + 1.425e-3 * 6.25;
-  const Eigen::Matrix3d R = T_bc.linear() *
-                            (cam.covariance / 50.0 + s * s * Eigen::Matrix3d::Identity()) *
-                            T_bc.linear().transpose();
+  const Eigen::Matrix3d R =
+      T_bc.linear() *
+      ((cfg.meas_view_share + 1.0 / 50.0) * cam.covariance + s * s * Eigen::Matrix3d::Identity()) *
+      T_bc.linear().transpose();
   const ekf::InverseJacobians J =
       ekf::inverse_jacobians(PoseModel::kPlanar, via_base.T_map_base(), base.position);
   const Eigen::Matrix3d expected =

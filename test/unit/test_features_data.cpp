@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <map>
 
+#include "common/feature_clouds.hpp"
 #include "common/test_data.hpp"
 #include "signature_slam/feature_stages.hpp"
 #include "signature_slam/features.hpp"
@@ -43,7 +44,7 @@ double tv(const Eigen::VectorXd& p, const Eigen::VectorXd& q) {
 TEST(FeaturesOnData, MilkSceneTableFlatCartonEdgesAndColours) {
   const RawCloud scene = load_pcd(test::data_file("pcl/milk_cartoon_all_small_clorox.pcd"));
   const RawCloud milk = load_pcd(test::data_file("pcl/milk_color.pcd"));
-  const FeaturesConfig config;
+  const FeaturesConfig config = test::keep_planes();
   const FeatureResult r = FeatureExtractor(config).extract(scene, kIdentity);
   ASSERT_TRUE(r.colour);
   ASSERT_EQ(r.counts.input_points, 307200u);
@@ -106,7 +107,7 @@ TEST(FeaturesOnData, MilkSceneTableFlatCartonEdgesAndColours) {
 TEST(FeaturesOnData, StillKinectFramesMatch) {
   const char* names[3] = {"frame_20121214T142255.814212.pcd", "frame_20121214T142256.068683.pcd",
                           "frame_20121214T142256.332395.pcd"};
-  const FeaturesConfig config;
+  const FeaturesConfig config = test::keep_planes();
   const FeatureExtractor extractor(config);
   std::vector<Observations> frames;
   for (const char* name : names) {
@@ -163,7 +164,7 @@ TEST(FeaturesOnData, CloudWithoutColourDisablesColour) {
 TEST(FeaturesOnData, PointOfRawFollowsVoxelsOnLabelledScene) {
   const RawCloud scene = load_pcd(test::data_file("mosd/learn0.pcd"));
   ASSERT_EQ(scene.labels.size(), scene.size());
-  const FeaturesConfig config;
+  const FeaturesConfig config = test::keep_planes();
   const FeatureResult r = FeatureExtractor(config).extract(scene, kIdentity);
   std::vector<std::map<std::uint32_t, int>> labels(r.obs.size());
   std::size_t mapped = 0;

@@ -3,6 +3,7 @@
 // saved and reloaded (lifelong), and frames without points handled.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -86,6 +87,32 @@ TEST(Pipeline, ReportsAreConsistentAndThePoseFollowsTheTruth) {
     const Eigen::Isometry3d truth = sequence.front().T_map_base.inverse() * f.T_map_base;
     EXPECT_LT((r.T_map_base.translation() - truth.translation()).norm(), 0.1);
   }
+}
+
+// The largest std of a covariance, from its eigenvalues.
+double largest_std(const Eigen::Matrix3d& sigma) {
+  return std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(sigma).eigenvalues().maxCoeff());
+}
+
+TEST(Pipeline, WallsAndFloorAreNeverMapped) {
+  // Without plane removal the floor and walls form clusters metres wide; none may be mapped, and
+  // every cluster narrower than the limit with enough points must be.
+  PipelineConfig c = config();
+  c.features.plane_removal = false;
+  Pipeline pipeline(c, mounting());
+  std::size_t wide = 0;
+  for (const SimulatedFrame& f : frames(6)) {
+    const FrameReport r = pipeline.process(f.cloud, f.T_odom_base);
+    std::size_t next = 0;
+    for (std::size_t i = 0; i < r.clusters.size(); ++i) {
+      const bool is_mapped = next < r.mapped.size() && r.mapped[next] == i;
+      if (is_mapped) ++next;
+      const bool narrow = largest_std(r.clusters[i].sigma) <= c.pipeline.max_landmark_std;
+      if (!narrow) ++wide;
+      EXPECT_EQ(is_mapped, narrow && r.clusters[i].n_points >= 10u) << "cluster " << i;
+    }
+  }
+  EXPECT_GT(wide, 0u);  // the room's structure was there to be refused
 }
 
 TEST(Pipeline, ReloadedMapContinuesItsIds) {

@@ -1,0 +1,280 @@
+#!/usr/bin/python3
+"""The evaluation of issue #8: simulated sequences through process_bag, trajectories against
+ground truth with evaluate_trajectory, association, compression and speed; an alpha sweep; PNG
+plots under docs/benchmark/ and the generated section of BENCHMARKS.md.
+
+Run through scripts/benchmark (which builds first and puts the tools on PATH)."""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BEGIN = "<!-- scripts/benchmark: begin (generated; do not edit by hand) -->"
+END = "<!-- scripts/benchmark: end -->"
+
+# The sequences: a room loop driven three times and a longer two-room figure-eight.
+SEQUENCES = {
+    "room_loop": {"seed": 11, "simulator": {"layout": "one_room", "laps": 3, "frames_per_lap": 100}},
+    "two_rooms": {"seed": 12, "simulator": {"layout": "two_rooms", "laps": 2, "frames_per_lap": 200}},
+}
+QUICK = {"laps": 2, "frames_per_lap": 12, "width": 160, "height": 120}
+ALPHAS = [0.5, 1, 2, 5, 10, 20]
+
+
+def run(cmd, **kw):
+    """Runs a tool; returns its last output line parsed as JSON."""
+    out = subprocess.run(cmd, check=True, stdout=subprocess.PIPE, text=True, **kw).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def yaml_of(sections):
+    lines = []
+    for section, fields in sections.items():
+        lines.append(f"{section}:")
+        lines += [f"  {k}: {json.dumps(v)}" for k, v in fields.items()]
+    return "\n".join(lines) + "\n"
+
+
+def simulate(name, spec, work, quick):
+    sim = dict(spec["simulator"], **(QUICK if quick else {}))
+    config = os.path.join(work, f"{name}.simulator.yaml")
+    with open(config, "w") as f:
+        f.write(yaml_of({"simulator": sim}))
+    bag = os.path.join(work, f"{name}.bag")
+    if not os.path.exists(bag) or os.path.getmtime(bag) < os.path.getmtime(config) - 1:
+        run(["simulate_bag", "--out", bag, "--config", config, "--seed", str(spec["seed"])])
+    return bag, sim
+
+
+def process(bag, work, tag, overrides):
+    """process_bag with config/default.yaml plus `overrides`; returns its summary and files."""
+    config = os.path.join(work, f"{tag}.config.yaml")
+    with open(os.path.join(ROOT, "config", "default.yaml")) as f:
+        base = f.read()
+    with open(config, "w") as f:
+        f.write(base if not overrides else merge_yaml(base, overrides))
+    files = {k: os.path.join(work, f"{tag}.{k}") for k in ("db", "est.txt", "odom.txt", "stats.json")}
+    summary = run(["process_bag", "--bag", bag, "--config", config, "--map", files["db"],
+                   "--trajectory", files["est.txt"], "--odometry", files["odom.txt"],
+                   "--stats", files["stats.json"]], stderr=subprocess.DEVNULL)
+    with open(files["stats.json"]) as f:
+        frames = json.load(f)
+    return summary, files, frames
+
+
+def merge_yaml(base, overrides):
+    """Replaces `key: value` lines of config/default.yaml's sections with the overrides."""
+    out, section = [], None
+    for line in base.splitlines():
+        if line and not line.startswith((" ", "#")) and line.rstrip().endswith(":"):
+            section = line.rstrip()[:-1]
+        key = line.strip().split(":")[0]
+        if section in overrides and line.startswith("  ") and key in overrides[section]:
+            line = f"  {key}: {json.dumps(overrides[section][key])}"
+        out.append(line)
+    return "\n".join(out) + "\n"
+
+
+def evaluate(groundtruth, estimate):
+    return run(["evaluate_trajectory", "--ref", groundtruth, "--est", estimate])
+
+
+def landmarks_per_lap(frames, per_lap):
+    return [frames[min(len(frames), (i + 1) * per_lap) - 1]["landmarks"]
+            for i in range(len(frames) // per_lap)]
+
+
+def read_tum(path):
+    rows = [l.split() for l in open(path) if l.strip() and not l.startswith("#")]
+    return [[float(r[i]) for r in rows] for i in range(4)]
+
+
+def map_points(db):
+    out = subprocess.run(["map_tool", "export", db, "--format", "json"], check=True,
+                         stdout=subprocess.PIPE, text=True).stdout
+    return json.loads(out)
+
+
+def plot_sequence(name, files, frames, gt, summary, docs):
+    """Four PNGs of one run; returns their paths relative to the repository."""
+    paths = {}
+    t0 = frames[0]["stamp"]
+    times = [f["stamp"] - t0 for f in frames]
+
+    fig, ax = plt.subplots(figsize=(6, 5))
+    for path, label, style in ((gt, "ground truth", "k-"), (files["est.txt"], "EKF", "b-"),
+                               (files["odom.txt"], "odometry only", "r--")):
+        _, x, y, _ = read_tum(path)
+        ax.plot(x, y, style, lw=1, label=label)
+    landmarks = map_points(files["db"])["landmarks"]
+    ax.scatter([l["mean"][0] for l in landmarks], [l["mean"][1] for l in landmarks], s=12,
+               c=[l["display_rgb"] for l in landmarks],
+               edgecolors="k", linewidths=0.3, label="landmarks")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(f"{name}: top view (map frame; odometry in its own frame)")
+    ax.legend(fontsize=7)
+    paths["top view"] = save(fig, docs, f"{name}_top.png")
+
+    fig, ax = plt.subplots(figsize=(6, 3))
+    ax.plot(times, [f["landmarks"] for f in frames])
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("landmarks")
+    ax.set_title(f"{name}: landmarks in the map")
+    paths["landmarks over time"] = save(fig, docs, f"{name}_landmarks.png")
+
+    fig, ax = plt.subplots(figsize=(6, 3))
+    for stage in ("features", "sampling", "decision", "ekf", "total"):
+        ax.plot(times, [f["ms"][stage] for f in frames], lw=0.8, label=stage)
+    ax.axhline(33.3, color="grey", ls=":", label="30 Hz")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("ms per frame")
+    ax.set_yscale("log")
+    ax.legend(fontsize=7, ncol=3)
+    ax.set_title(f"{name}: milliseconds per stage")
+    paths["ms per stage"] = save(fig, docs, f"{name}_ms.png")
+
+    fig, ax = plt.subplots(figsize=(6, 3))
+    per_landmark = summary["bytes_per_landmark"]
+    raw = 0
+    raw_cum = []
+    for f in frames:
+        raw += f["raw_bytes"]
+        raw_cum.append(raw / 1e6)
+    ax.plot(times, [f["landmarks"] * per_landmark / 1e3 for f in frames], label="map (kB)")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("map kB")
+    ax2 = ax.twinx()
+    ax2.plot(times, raw_cum, "r:", label="raw clouds read (MB)")
+    ax2.set_ylabel("raw MB", color="r")
+    ax.set_title(f"{name}: map size (landmarks x final bytes per landmark)")
+    paths["map bytes over time"] = save(fig, docs, f"{name}_bytes.png")
+    return paths
+
+
+def save(fig, docs, name):
+    fig.tight_layout()
+    fig.savefig(os.path.join(docs, name), dpi=90)
+    plt.close(fig)
+    return os.path.relpath(os.path.join(docs, name), ROOT)
+
+
+def sequence_report(name, sim, summary, frames, ate, ate_odom, plots):
+    laps = landmarks_per_lap(frames, sim["frames_per_lap"])
+    a = summary.get("association", {})
+    ms = summary["ms"]
+    ratio = ate["ate"]["rmse"] / ate_odom["ate"]["rmse"] if ate_odom["ate"]["rmse"] > 0 else 0
+    rows = [
+        ("frames", f"{summary['frames']} ({sim['laps']} laps of {sim['frames_per_lap']}, "
+                   f"{sim.get('width', 640)}x{sim.get('height', 480)})", ""),
+        ("EKF ATE rmse", f"{ate['ate']['rmse']:.3f} m", ""),
+        ("odometry-only ATE rmse", f"{ate_odom['ate']['rmse']:.3f} m", ""),
+        ("EKF / odometry ATE", f"{ratio:.2f}", "<= 0.5"),
+        ("EKF RPE rmse (1 frame)", f"{ate['rpe']['rmse']:.4f} m", ""),
+        ("association precision", f"{a.get('precision', 0):.3f} "
+         f"({a.get('correct_matches', 0)} of {a.get('revisit_matches', 0)} revisit matches)", ">= 0.95"),
+        ("revisits making a duplicate", f"{a.get('duplicates', 0):.3f} "
+         f"({a.get('duplicate_revisits', 0)} of {a.get('revisits', 0)} revisits)", ""),
+        ("landmarks after each lap", ", ".join(map(str, laps)), ""),
+        ("last lap / first lap", f"{laps[-1] / laps[0]:.2f}" if laps and laps[0] else "-", "<= 1.1"),
+        ("map bytes", f"{summary['map_bytes']} ({summary['bytes_per_landmark']:.0f} per landmark)", ""),
+        ("raw cloud bytes / map bytes", f"{summary['compression_ratio']:.0f}", ">= 10000"),
+        ("median / p95 total ms per frame", f"{ms['total']['median']:.1f} / {ms['total']['p95']:.1f}", "median <= 33"),
+        ("median ms: features, sampling, decision, ekf",
+         ", ".join(f"{ms[s]['median']:.1f}" for s in ("features", "sampling", "decision", "ekf")), ""),
+    ]
+    lines = [f"### {name}", "", "| figure | value | target |", "|---|---|---|"]
+    lines += [f"| {a_} | {b} | {c} |" for a_, b, c in rows]
+    lines += [""] + [f"![{name} {k}]({v})" for k, v in plots.items()] + [""]
+    return lines
+
+
+def sweep_report(rows):
+    lines = ["### alpha sweep (room_loop; thesis Figure 16)", "",
+             "| alpha | landmarks | map bytes | median total ms | clusters per frame | EKF ATE rmse (m) |",
+             "|---|---|---|---|---|---|"]
+    for alpha, s, ate in rows:
+        lines.append(f"| {alpha} | {s['landmarks']} | {s['map_bytes']} | {s['ms']['total']['median']:.1f} | "
+                     f"{s['clusters_per_frame']:.2f} | {ate['ate']['rmse']:.3f} |")
+    return lines + [""]
+
+
+def write_benchmarks(lines):
+    path = os.path.join(ROOT, "BENCHMARKS.md")
+    text = open(path).read()
+    block = "\n".join([BEGIN, ""] + lines + [END])
+    if BEGIN in text:
+        head, rest = text.split(BEGIN, 1)
+        text = head + block + rest.split(END, 1)[1]
+    else:
+        text = text.rstrip() + "\n\n## Evaluation on simulated sequences (scripts/benchmark)\n\n" + block + "\n"
+    with open(path, "w") as f:
+        f.write(text)
+
+
+def check(results, docs):
+    """Fails unless every run produced finite figures and every plot was written."""
+    for name in SEQUENCES:
+        r = results[name]
+        for value in (r["ate"]["rmse"], r["ate_odometry"]["rmse"], r["summary"]["map_bytes"]):
+            if not value == value or value < 0:  # NaN or negative
+                sys.exit(f"benchmark: {name}: bad figure {value}")
+        for kind in ("top", "landmarks", "ms", "bytes"):
+            png = os.path.join(docs, f"{name}_{kind}.png")
+            if not os.path.isfile(png) or os.path.getsize(png) < 1000:
+                sys.exit(f"benchmark: {png} was not written")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--work", default=os.path.join(ROOT, "build", "benchmark"),
+                        help="folder for bags, maps and trajectories (default build/benchmark)")
+    parser.add_argument("--quick", action="store_true",
+                        help="tiny sequences, no BENCHMARKS.md update (a smoke test of the script)")
+    parser.add_argument("--no-sweep", action="store_true", help="skip the alpha sweep")
+    args = parser.parse_args()
+    os.makedirs(args.work, exist_ok=True)
+    docs = os.path.join(args.work, "plots") if args.quick else os.path.join(ROOT, "docs", "benchmark")
+    os.makedirs(docs, exist_ok=True)
+    started = time.time()
+    lines = [f"Generated by `scripts/benchmark` on {time.strftime('%Y-%m-%d')} "
+             f"(load average at start {os.getloadavg()[0]:.1f}); config/default.yaml throughout.", ""]
+    results = {}
+    for name, spec in SEQUENCES.items():
+        bag, sim = simulate(name, spec, args.work, args.quick)
+        groundtruth = bag[:-4] + ".groundtruth.txt"
+        summary, files, frames = process(bag, args.work, name, None)
+        ate = evaluate(groundtruth, files["est.txt"])
+        ate_odom = evaluate(groundtruth, files["odom.txt"])
+        plots = plot_sequence(name, files, frames, groundtruth, summary, docs)
+        lines += sequence_report(name, sim, summary, frames, ate, ate_odom, plots)
+        results[name] = {"summary": summary, "ate": ate["ate"], "ate_odometry": ate_odom["ate"]}
+        print(f"benchmark: {name}: EKF ATE {ate['ate']['rmse']:.3f} m, odometry {ate_odom['ate']['rmse']:.3f} m",
+              file=sys.stderr)
+    if not args.no_sweep:
+        bag, _ = simulate("room_loop", SEQUENCES["room_loop"], args.work, args.quick)
+        rows = []
+        for alpha in ALPHAS:
+            summary, files, _ = process(bag, args.work, f"alpha_{alpha}", {"sampler": {"alpha": alpha}})
+            rows.append((alpha, summary, evaluate(bag[:-4] + ".groundtruth.txt", files["est.txt"])))
+        lines += sweep_report(rows)
+        results["alpha_sweep"] = [{"alpha": a, "landmarks": s["landmarks"], "ate": e["ate"]["rmse"]}
+                                  for a, s, e in rows]
+    check(results, docs)
+    if not args.quick:
+        write_benchmarks(lines)
+    results["seconds"] = round(time.time() - started, 1)
+    print(json.dumps(results))
+
+
+if __name__ == "__main__":
+    main()
