@@ -112,6 +112,13 @@ double log_lomax(double a, double shape, double rate);
 double log_predictive(const ClusterPosterior& post, const Eigen::Vector3d& s,
                       const Eigen::VectorXi& c, double a);
 
+/// log of the marginal likelihood of a cluster's points, integral prod_i F(x_i | theta) G0(dtheta)
+/// in closed form (NIW, Dirichlet-multinomial and Gamma-exponential evidences), without the
+/// multinomial coefficients k_c! / prod c_j! (the same for every partition; MODEL.md section 2).
+/// It equals the chain rule of the posterior predictives over the points in any order; 0 for
+/// empty statistics. `colour` false leaves the colour term out (a frame without colour).
+double log_marginal(const ClusterPrior& prior, const ClusterStats& stats, bool colour);
+
 /// One draw of a cluster's parameters.
 struct Theta {
   Eigen::Vector3d mu = Eigen::Vector3d::Zero();

@@ -27,6 +27,9 @@ struct SamplerConfig {
   // drawn from the model more particles or sweeps did not raise the ARI (BENCHMARKS.md).
   int L = 4;
   int S = 2;  // sweeps per frame: the sequential pass plus S - 1 rejuvenation sweeps
+  // moves, split-merge proposals per rejuvenation sweep (before its Gibbs sweep).
+  int split_merge = 20;
+  double split_merge_radius = 0.15;  // m, a split-merge move acts on the points this close to one
   // m, prior mean of cluster centres. Map-frame origin: with kappa0 tiny it only matters as the
   // centre of the (very broad) new-cluster predictive.
   Eigen::Vector3d mu0 = Eigen::Vector3d::Zero();
@@ -54,6 +57,9 @@ struct SamplerConfig {
     require(M >= 0, "sampler/M", "must be >= 0");
     require(L >= 1, "sampler/L", "must be >= 1");
     require(S >= 1, "sampler/S", "must be >= 1");
+    require(split_merge >= 0, "sampler/split_merge", "must be >= 0");
+    require(split_merge_radius > 0.0 && std::isfinite(split_merge_radius),
+            "sampler/split_merge_radius", "must be > 0");
     validate_prior(prior(), kSection);
     require(ess_fraction >= 0.0 && ess_fraction <= 1.0, "sampler/ess_fraction",
             "must be in [0, 1]");
@@ -67,6 +73,8 @@ struct SamplerConfig {
     v("M", M);
     v("L", L);
     v("S", S);
+    v("split_merge", split_merge);
+    v("split_merge_radius", split_merge_radius);
     v("mu0", mu0);
     v("kappa0", kappa0);
     v("nu0", nu0);

@@ -152,4 +152,35 @@ double log_predictive(const ClusterPosterior& post, const Eigen::Vector3d& s,
   return out;
 }
 
+namespace {
+// log Gamma_3(x), the multivariate gamma function in d = 3.
+double log_gamma3(double x) {
+  return 0.75 * kLogPi + std::lgamma(x) + std::lgamma(x - 0.5) + std::lgamma(x - 1.0);
+}
+
+double log_det(const Eigen::Matrix3d& spd) {
+  const Eigen::LLT<Eigen::Matrix3d> llt(spd);
+  return 2.0 * llt.matrixLLT().diagonal().array().log().sum();
+}
+}  // namespace
+
+// The standard conjugate evidences (e.g. Murphy 2007, "Conjugate Bayesian analysis of the Gaussian
+// distribution", eq. 266 for the NIW; the Polya urn for the Dirichlet-multinomial).
+double log_marginal(const ClusterPrior& prior, const ClusterStats& stats, bool colour) {
+  const ClusterPosterior post = posterior(prior, stats);
+  const double n = stats.n();
+  double out = -0.5 * kDim * n * kLogPi + 0.5 * kDim * std::log(prior.kappa0 / post.kappa) +
+               0.5 * prior.nu0 * log_det(prior.psi0) - 0.5 * post.nu * log_det(post.psi) +
+               log_gamma3(0.5 * post.nu) - log_gamma3(0.5 * prior.nu0);
+  if (colour && post.q.size() > 0) {
+    const double v_q0 = prior.q0 * static_cast<double>(post.q.size());
+    out += std::lgamma(v_q0) - std::lgamma(post.q.sum());
+    for (Eigen::Index j = 0; j < post.q.size(); ++j)
+      out += std::lgamma(post.q[j]) - std::lgamma(prior.q0);
+  }
+  out += prior.a0 * std::log(prior.b0) - std::lgamma(prior.a0) + std::lgamma(post.a) -
+         post.a * std::log(post.b);
+  return out;
+}
+
 }  // namespace signature_slam

@@ -43,6 +43,7 @@ struct Cluster {
   double log_urn = 0.0;  // log(m + n_frame)
   bool alive = true;
   ClusterStats stats;  // auxiliary points z plus the frame's points (MODEL.md section 3)
+  ClusterStats z;      // the auxiliary points z alone (empty for a cluster born in this frame)
   PredictiveCache cache;
 };
 
@@ -54,6 +55,9 @@ struct Particle {
   std::uint64_t evaluations = 0;
 };
 
+/// A slot for a cluster born in this frame: the lowest dead slot, or a new one at the end.
+std::size_t open_cluster(Particle& p, int colour_bins);
+
 /// Deletion and transition at the start of a frame (MODEL.md section 3, steps 1-2).
 void age_particle(Particle& p, const SamplerConfig& config, const ClusterPrior& prior,
                   int colour_bins, int colour_k, Rng& rng);
@@ -61,5 +65,10 @@ void age_particle(Particle& p, const SamplerConfig& config, const ClusterPrior& 
 /// section 4, incremental weight).
 void sample_frame(Particle& p, const Frame& frame, const SamplerConfig& config,
                   const ClusterPrior& prior, Rng& rng);
+/// `moves` split-merge Metropolis-Hastings moves on the frame's partition (a local form of Dahl
+/// 2003's sequentially-allocated merge-split, within `radius` m of a random point); they leave
+/// the frame's assignment posterior invariant (MODEL.md section 3, step 4).
+void split_merge(Particle& p, const Frame& frame, const ClusterPrior& prior, double alpha,
+                 double radius, int moves, Rng& rng);
 
 }  // namespace signature_slam::detail

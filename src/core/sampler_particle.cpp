@@ -36,8 +36,7 @@ struct Sweeper {
   const Frame& frame;
   const ClusterPrior& prior;
   std::vector<double> log_prob;  // per cluster slot, then the new-cluster term last
-  std::vector<int> free_slots;
-  long long mass = 0;  // sum over clusters of m + n_frame
+  long long mass = 0;            // sum over clusters of m + n_frame
 
   // log of the urn x predictive terms of point i into log_prob; returns their maximum. Terms
   // below max - kNegligible are -infinity (relative weight < e^-40 = 4e-18). The cluster `hint`
@@ -87,20 +86,9 @@ struct Sweeper {
     ++mass;
   }
 
-  std::size_t open_cluster() {
-    Cluster fresh;
-    fresh.stats = ClusterStats(frame.colour_bins);
-    if (!free_slots.empty()) {
-      const auto k = static_cast<std::size_t>(free_slots.back());
-      free_slots.pop_back();
-      p.clusters[k] = std::move(fresh);
-      return k;
-    }
-    p.clusters.push_back(std::move(fresh));
-    return p.clusters.size() - 1;
+  void place(std::size_t k, std::size_t i) {
+    join(k == p.clusters.size() ? open_cluster(p, frame.colour_bins) : k, i);
   }
-
-  void place(std::size_t k, std::size_t i) { join(k == p.clusters.size() ? open_cluster() : k, i); }
 
   // One Gibbs move of point i: remove, rescore, reassign (MODEL.md section 3, step 4).
   void move(std::size_t i, Rng& rng) {
@@ -114,7 +102,6 @@ struct Sweeper {
     --mass;
     if (cl.m + cl.n_frame == 0) {
       cl.alive = false;
-      free_slots.push_back(static_cast<int>(k_old));
     } else {
       cl.log_urn = std::log(static_cast<double>(cl.m + cl.n_frame));
       cl.cache.update(prior, cl.stats, *frame.tables);
@@ -148,6 +135,20 @@ void compact(Particle& p) {
 
 }  // namespace
 
+std::size_t open_cluster(Particle& p, int colour_bins) {
+  Cluster fresh;
+  fresh.stats = ClusterStats(colour_bins);
+  fresh.z = fresh.stats;
+  for (std::size_t k = 0; k < p.clusters.size(); ++k) {
+    if (!p.clusters[k].alive) {
+      p.clusters[k] = std::move(fresh);
+      return k;
+    }
+  }
+  p.clusters.push_back(std::move(fresh));
+  return p.clusters.size() - 1;
+}
+
 void age_particle(Particle& p, const SamplerConfig& config, const ClusterPrior& prior,
                   int colour_bins, int colour_k, Rng& rng) {
   for (Cluster& cl : p.clusters) {
@@ -162,10 +163,11 @@ void age_particle(Particle& p, const SamplerConfig& config, const ClusterPrior& 
 
 void sample_frame(Particle& p, const Frame& frame, const SamplerConfig& config,
                   const ClusterPrior& prior, Rng& rng) {
-  Sweeper sw{p, frame, prior, {}, {}, 0};
+  Sweeper sw{p, frame, prior, {}, 0};
   for (Cluster& cl : p.clusters) {
     if (frame.colour_bins > 0 && static_cast<int>(cl.stats.colour().size()) != frame.colour_bins)
       cl.stats.reset_colour(frame.colour_bins);
+    cl.z = cl.stats;
     cl.cache.update(prior, cl.stats, *frame.tables);
     cl.log_urn = std::log(static_cast<double>(cl.m));
     sw.mass += cl.m;
@@ -181,8 +183,11 @@ void sample_frame(Particle& p, const Frame& frame, const SamplerConfig& config,
         log_sum - std::log(config.alpha + static_cast<double>(sw.mass)) + frame.log_coef[i];
     sw.place(k, i);
   }
-  for (int sweep = 1; sweep < config.S; ++sweep)
+  // Rejuvenation: split-merge moves, then a Gibbs sweep; both leave the target invariant.
+  for (int sweep = 1; sweep < config.S; ++sweep) {
+    split_merge(p, frame, prior, config.alpha, config.split_merge_radius, config.split_merge, rng);
     for (std::size_t i = 0; i < frame.n_points; ++i) sw.move(i, rng);
+  }
   for (Cluster& cl : p.clusters) cl.m += cl.n_frame;
   compact(p);
 }

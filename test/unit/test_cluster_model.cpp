@@ -277,6 +277,36 @@ TEST(ClusterModel, CachedPredictiveEqualsReference) {
   }
 }
 
+// The closed-form evidence equals the chain rule of the reference predictives (each point's
+// multinomial coefficient taken out), in two different orders; with and without colour.
+TEST(ClusterModel, LogMarginalIsTheChainRuleOfPredictives) {
+  Rng rng(23);
+  std::vector<Point> points;
+  for (int i = 0; i < 15; ++i) points.push_back(random_point(rng));
+  const ClusterPrior prior = test_prior();
+  EXPECT_NEAR(log_marginal(prior, ClusterStats(3), true), 0.0, 1e-12);
+  const auto chain = [&](const std::vector<Point>& order, bool colour) {
+    ClusterStats stats(3);
+    double out = 0.0;
+    for (const Point& x : order) {
+      const Eigen::VectorXi c = colour ? dense(x) : Eigen::VectorXi();
+      out += log_predictive(posterior(prior, stats), x.s, c, x.a);
+      if (colour) {
+        out -= std::lgamma(5.0);
+        for (int j = 0; j < 3; ++j) out += std::lgamma(c[j] + 1.0);
+      }
+      stats.add(x.s, x.colour(), x.a);
+    }
+    return out;
+  };
+  std::vector<Point> reversed(points.rbegin(), points.rend());
+  for (const bool colour : {true, false}) {
+    const double closed = log_marginal(prior, stats_of(points), colour);
+    EXPECT_NEAR(closed, chain(points, colour), 1e-8 * std::abs(closed));
+    EXPECT_NEAR(closed, chain(reversed, colour), 1e-8 * std::abs(closed));
+  }
+}
+
 TEST(ClusterModel, CachedPredictiveWithoutColourDropsTheColourTerm) {
   const ClusterPrior prior = test_prior();
   const PredictiveTables tables;  // colour_k = 0: no colour term

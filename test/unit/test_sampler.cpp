@@ -322,7 +322,8 @@ std::vector<int> canonical(const std::vector<std::int64_t>& labels) {
   return out;
 }
 
-// After many Gibbs sweeps the partition of a first frame is a draw from the exact posterior
+// After many rejuvenation sweeps (split-merge moves, then a Gibbs sweep; the moves alone are
+// checked in test_split_merge) the partition of a first frame is a draw from the exact posterior
 // p(partition | x) ∝ alpha^K prod_k (n_k - 1)! p(x_k) (CRP prior x collapsed marginals),
 // enumerated here over the 15 partitions of 4 points. Frequencies within 5 binomial standard
 // errors (plus 0.005 for the finite burn-in).
