@@ -5,8 +5,8 @@ sampler:
   M: 20                # points; auxiliary points per cluster in the transition (memory)
   L: 4                 # particles
   S: 2                 # sweeps per frame: sequential pass plus S - 1 rejuvenation sweeps
-  split_merge: 20      # moves; split-merge proposals per rejuvenation sweep
-  split_merge_radius: 0.15  # m; a split-merge move acts on the points this close to one point
+  split_merge: 40      # moves; split-merge proposals per rejuvenation sweep (clusters born in the frame)
+  split_merge_radius: 0.25  # m; a split-merge move acts on the points this close to one point
   mu0: [0.0, 0.0, 0.0] # m; prior mean of cluster centres (map frame)
   kappa0: 0.002        # points; strength of mu0 (new-cluster predictive ~0.45 m wide)
   nu0: 50.0            # points; NIW degrees of freedom, > d + 1 = 4

@@ -27,9 +27,14 @@ struct SamplerConfig {
   // drawn from the model more particles or sweeps did not raise the ARI (BENCHMARKS.md).
   int L = 4;
   int S = 2;  // sweeps per frame: the sequential pass plus S - 1 rejuvenation sweeps
-  // moves, split-merge proposals per rejuvenation sweep (before its Gibbs sweep).
-  int split_merge = 20;
-  double split_merge_radius = 0.15;  // m, a split-merge move acts on the points this close to one
+  // moves, split-merge proposals per rejuvenation sweep (before its Gibbs sweep; on clusters born
+  // in the frame). On the ten mOSD scenes (5 seeds) 0 / 20 / 40 / 60 moves gave mean homogeneity
+  // 0.79 / 0.86 / 0.88 / 0.89 and ARI 0.67 / 0.62 / 0.57 / 0.54: the chain moves towards the
+  // posterior, which splits objects into parts; 40 costs about 1.4x the first frame's time.
+  int split_merge = 40;
+  // m, a move acts on the points this close to a random point: a few object sizes (objects are
+  // 5-30 cm), so that one move can separate two touching objects; 0.15 / 0.35 did worse than 0.25.
+  double split_merge_radius = 0.25;
   // m, prior mean of cluster centres. Map-frame origin: with kappa0 tiny it only matters as the
   // centre of the (very broad) new-cluster predictive.
   Eigen::Vector3d mu0 = Eigen::Vector3d::Zero();
@@ -37,13 +42,16 @@ struct SamplerConfig {
   // (std ~ sqrt(Psi0 / ((nu0 - 2) kappa0))), i.e. spread over a table-top scene.
   double kappa0 = 0.002;
   // points, > d + 1. 50 pseudo-points hold a cluster near the prior shape until it has about as
-  // many points, so that touching objects of one colour are not merged into one large Gaussian
-  // (on the mOSD object voxels at 3 cm, nu0 = 10 merged them: homogeneity 0.53 against 0.72).
+  // many points. With the closed-form marginals, merging two touching mOSD objects lowers the
+  // posterior for every nu0 in 6-200 and (2-7 cm)^2 tried; splitting most objects raises it.
+  // With split-merge moves nu0 = 10 did no better (homogeneity 0.81-0.87 against 0.83-0.87).
   double nu0 = 50.0;
   // m^2, NIW scale: prior mean of Sigma Psi0 / (nu0 - 4) = (2 cm)^2 I, an object part at a
-  // 3 cm voxel.
+  // 3 cm voxel; (3 cm)^2 lowered the homogeneity on the mOSD scenes (0.76-0.83).
   Eigen::Matrix3d Psi0 = Eigen::Matrix3d::Identity() * 0.0184;
-  double q0 = 0.5;  // counts, symmetric Dirichlet per colour bin (< 1: clusters of few colours)
+  // counts, symmetric Dirichlet per colour bin (< 1: clusters of few colours). 0.2-5 did no better
+  // on the mOSD scenes; q0 >= 20 or no colour merges touching objects (homogeneity 0.60-0.65).
+  double q0 = 0.5;
   double a0 = 2.0;  // shape of the Gamma prior of lambda
   double b0 = 1.0;  // angle units, rate of that prior: prior mean lambda = 2 (mean angle 0.5)
   double ess_fraction = 0.5;  // fraction of L, resample when ESS < ess_fraction * L

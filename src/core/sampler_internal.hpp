@@ -43,7 +43,6 @@ struct Cluster {
   double log_urn = 0.0;  // log(m + n_frame)
   bool alive = true;
   ClusterStats stats;  // auxiliary points z plus the frame's points (MODEL.md section 3)
-  ClusterStats z;      // the auxiliary points z alone (empty for a cluster born in this frame)
   PredictiveCache cache;
 };
 

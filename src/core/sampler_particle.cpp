@@ -138,7 +138,6 @@ void compact(Particle& p) {
 std::size_t open_cluster(Particle& p, int colour_bins) {
   Cluster fresh;
   fresh.stats = ClusterStats(colour_bins);
-  fresh.z = fresh.stats;
   for (std::size_t k = 0; k < p.clusters.size(); ++k) {
     if (!p.clusters[k].alive) {
       p.clusters[k] = std::move(fresh);
@@ -167,7 +166,6 @@ void sample_frame(Particle& p, const Frame& frame, const SamplerConfig& config,
   for (Cluster& cl : p.clusters) {
     if (frame.colour_bins > 0 && static_cast<int>(cl.stats.colour().size()) != frame.colour_bins)
       cl.stats.reset_colour(frame.colour_bins);
-    cl.z = cl.stats;
     cl.cache.update(prior, cl.stats, *frame.tables);
     cl.log_urn = std::log(static_cast<double>(cl.m));
     sw.mass += cl.m;

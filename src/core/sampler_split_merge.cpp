@@ -5,24 +5,28 @@
 // Target: the frame's assignment given the particle's past (sizes m_k, auxiliary points z_k),
 //   pi(c) ∝ prod_{k from earlier frames} Gamma(m_k + n_k) / Gamma(m_k) f(x_k | z_k)
 //         * prod_{k born in this frame} alpha Gamma(n_k) f(x_k),
-// the urn rule of step 3 multiplied over the points (exchangeable) times the collapsed marginals,
-// f(x_k | z_k) = exp(log_marginal(z_k + x_k) - log_marginal(z_k)). The Gibbs sweeps target it too.
+// the urn rule of step 3 multiplied over the points (exchangeable) times the collapsed marginals
+// (log_marginal). The Gibbs sweeps target it too.
+//
+// The moves split and merge only clusters born in this frame; those from earlier frames keep
+// their points except for the Gibbs sweeps. (Letting the moves split them too raised the
+// cluster count of a static scene seen frame after frame without bound: the parts, old in the
+// next frame, can no longer be merged. 200 frames of the milk scene: 36 clusters against 16.)
 //
 // One move. Draw a point i uniformly; N(i) = the other points within `radius` of i (positions
-// only, so N(i) does not depend on the state). With probability 1/2 attempt a split: j uniform in
-// N(i) among the points of i's cluster C; the points W of C in N(i) (j included) are allocated
-// between A (i's side: C without W, plus i; keeps C's identity, m_C and z_C) and B (a new cluster
-// started by j), j first and the others in a uniformly random order, each with the restricted
-// Gibbs probabilities (m_C + n_A) p(x | A) : n_B p(x | B). Otherwise attempt a merge: j uniform
-// in N(i) outside C; if j's cluster B was born in this frame and lies within N(i), propose
-// merging it into C. A split of C into A and B is undone exactly by the merge attempt with the
-// same (i, j), and vice versa, so the Metropolis-Hastings ratio of a split is
+// only, so N(i) does not depend on the state). Nothing happens if i's cluster C is from an earlier
+// frame. With probability 1/2 attempt a split: j uniform in N(i) among the points of C; the
+// points W of C in N(i) (j included) are allocated between A (i's side: C without W, plus i) and
+// B (started by j), j first and the others in a uniformly random order, each with the restricted
+// Gibbs probabilities n_A p(x | A) : n_B p(x | B). Otherwise attempt a merge: j uniform in N(i)
+// outside C; if j's cluster B was born in this frame and lies within N(i), propose merging it
+// into C. A split of C into A and B is undone exactly by the merge attempt with the same (i, j),
+// and vice versa, so the Metropolis-Hastings ratio of a split is
 //   pi(A, B) / pi(C) * P(j | i, after) / P(j | i, before) / q(A, B),
 // q being the product of the allocation probabilities; a merge uses the inverse, q evaluated by
 // replaying the allocation that recreates the current A and B in a random order. P(j | i) =
-// 1 / |C ∩ N(i)| before a split and 1 / |N(i) \ A| after it. A cluster from an earlier frame is
-// never merged away: no split creates one. The predictive caches of A and B are refreshed when
-// their sizes have grown by 1/8 (a deterministic rule, so q stays exact).
+// 1 / |C ∩ N(i)| before a split and 1 / |N(i) \ A| after it. The predictive caches of A and B
+// are refreshed when their sizes have grown by 1/8 (a deterministic rule, so q stays exact).
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -33,10 +37,8 @@ namespace signature_slam::detail {
 
 namespace {
 
-// log of a cluster's urn factor with n frame points: Gamma(m + n) / Gamma(m) for a cluster from
-// earlier frames, alpha Gamma(n) for one born in this frame.
-double log_urn_factor(std::int64_t m, int n, double log_alpha) {
-  if (m > 0) return std::lgamma(static_cast<double>(m + n)) - std::lgamma(static_cast<double>(m));
+// log of the urn factor alpha Gamma(n) of a cluster born in this frame with n points.
+double log_urn_factor(int n, double log_alpha) {
   return log_alpha + std::lgamma(static_cast<double>(n));
 }
 
@@ -44,7 +46,6 @@ double log_urn_factor(std::int64_t m, int n, double log_alpha) {
 struct Side {
   ClusterStats stats;
   PredictiveCache cache;
-  std::int64_t m = 0;
   int n = 0;        // frame points
   int refresh = 0;  // n at which the cache is next refreshed
 };
@@ -62,6 +63,7 @@ class SplitMerge {
   void move(Rng& rng) {
     const std::size_t i = std::uniform_int_distribution<std::size_t>(0, frame_.n_points - 1)(rng);
     const int ki = p_.assignment[i];
+    if (p_.clusters[static_cast<std::size_t>(ki)].m > 0) return;
     gather(i, ki);
     const bool try_split = std::uniform_int_distribution<int>(0, 1)(rng) == 0;
     const std::vector<std::size_t>& pool = try_split ? same_ : other_;
@@ -114,8 +116,8 @@ class SplitMerge {
   std::pair<Side, Side> launch(std::size_t i, std::size_t j, std::size_t k,
                                const std::vector<std::size_t>& out) const {
     const Cluster& c = p_.clusters[k];
-    std::pair<Side, Side> sides{Side{c.stats, {}, c.m, c.n_frame, 0},
-                                Side{ClusterStats(frame_.colour_bins), {}, 0, 0, 0}};
+    std::pair<Side, Side> sides{Side{c.stats, {}, c.n_frame, 0},
+                                Side{ClusterStats(frame_.colour_bins), {}, 0, 0}};
     Side& a = sides.first;
     for (std::size_t u : out) {
       a.stats.remove(Eigen::Vector3d(frame_.position(u)), frame_.colour(u), frame_.angles[u]);
@@ -138,7 +140,7 @@ class SplitMerge {
     if (!forced) to_b_.assign(order_.size(), 0);
     for (std::size_t r = 0; r < order_.size(); ++r) {
       const std::size_t u = order_[r];
-      const double la = std::log(static_cast<double>(a.m + a.n)) + log_predictive(a, u);
+      const double la = std::log(static_cast<double>(a.n)) + log_predictive(a, u);
       const double lb = std::log(static_cast<double>(b.n)) + log_predictive(b, u);
       p_.evaluations += 2;
       // log P(B) = -log(1 + e^(la - lb)), log P(A) = -log(1 + e^(lb - la)), overflow-free.
@@ -155,8 +157,8 @@ class SplitMerge {
 
   // log pi(split into a, b) - log pi(merged), the merged cluster's statistics being `merged`.
   double log_split_over_merged(const Side& a, const Side& b, const ClusterStats& merged) const {
-    return log_urn_factor(a.m, a.n, log_alpha_) + log_urn_factor(0, b.n, log_alpha_) -
-           log_urn_factor(a.m, a.n + b.n, log_alpha_) + log_marginal(prior_, a.stats, colour()) +
+    return log_urn_factor(a.n, log_alpha_) + log_urn_factor(b.n, log_alpha_) -
+           log_urn_factor(a.n + b.n, log_alpha_) + log_marginal(prior_, a.stats, colour()) +
            log_marginal(prior_, b.stats, colour()) - log_marginal(prior_, merged, colour());
   }
 
@@ -191,7 +193,7 @@ class SplitMerge {
     ca.stats = std::move(a.stats);
     ca.cache.update(prior_, ca.stats, *frame_.tables);
     ca.n_frame = a.n;
-    ca.log_urn = std::log(static_cast<double>(ca.m + a.n));
+    ca.log_urn = std::log(static_cast<double>(a.n));
   }
 
   void merge(std::size_t i, std::size_t j, std::size_t ka, std::size_t kb, Rng& rng) {
@@ -226,7 +228,7 @@ class SplitMerge {
     ca.stats = std::move(merged);
     ca.cache.update(prior_, ca.stats, *frame_.tables);
     ca.n_frame += p_.clusters[kb].n_frame;
-    ca.log_urn = std::log(static_cast<double>(ca.m + ca.n_frame));
+    ca.log_urn = std::log(static_cast<double>(ca.n_frame));
     for (int& c : p_.assignment)
       if (c == static_cast<int>(kb)) c = static_cast<int>(ka);
     p_.clusters[kb].alive = false;

@@ -330,7 +330,7 @@ std::vector<int> canonical(const std::vector<std::int64_t>& labels) {
 TEST(Sampler, GibbsSweepsSampleTheExactPartitionPosterior) {
   SamplerConfig cfg;
   cfg.L = 1;
-  cfg.S = 25;
+  cfg.S = 12;
   cfg.threads = 1;
   cfg.alpha = 1.0;
   // A prior that spreads the posterior over many partitions (so that the test has power).

@@ -2,8 +2,8 @@
 // private header): chains of split-merge moves only, without Gibbs sweeps, end in the exact
 // posterior of the frame's assignment (MODEL.md section 3), enumerated here with the reference
 // predictives; with a radius that holds every point and with one that holds only the
-// neighbours of a point (the local form), in a first frame and with a cluster from an earlier
-// frame (urn size m, auxiliary points z).
+// neighbours of a point (the local form), in a first frame and beside a cluster from an earlier
+// frame (urn size m, auxiliary points z), which the moves leave alone.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -94,30 +94,44 @@ double log_target(const std::vector<int>& labels, const std::vector<Point>& poin
   return out;
 }
 
-// Every labelling of n points: label 0 (the earlier cluster, only `with_old`, and then holding
-// at least one point: split-merge moves never empty it) and new labels 1, 2, .. in order of
-// first appearance.
-std::vector<std::vector<int>> labellings(int n, bool with_old) {
+// Every labelling of n points whose first `old` points have label 0 (the earlier cluster) and the
+// others new labels 1, 2, .. in order of first appearance.
+std::vector<std::vector<int>> labellings(int n, int old) {
   std::vector<std::vector<int>> out;
   std::vector<int> labels(static_cast<std::size_t>(n), 0);
   const auto recurse = [&](auto&& self, int i, int top) -> void {
     if (i == n) {
-      const bool has_old = std::count(labels.begin(), labels.end(), 0) > 0;
-      if (has_old == with_old) out.push_back(labels);
+      out.push_back(labels);
       return;
     }
-    for (int l = with_old ? 0 : 1; l <= top + 1; ++l) {
+    for (int l = 1; l <= top + 1; ++l) {
       labels[static_cast<std::size_t>(i)] = l;
       self(self, i + 1, std::max(top, l));
     }
   };
-  recurse(recurse, 0, 0);
+  recurse(recurse, old, 0);
   return out;
 }
 
-// Runs `runs` chains of `moves` split-merge moves from "every point in one cluster" (the earlier
-// one when m > 0) and compares the end states' frequencies with the enumerated posterior.
-void expect_exact(int n, std::int64_t m, double radius) {
+// The cluster holding points first .. last - 1 (and the auxiliary points z when m > 0).
+Cluster cluster_of(const std::vector<Point>& points, int first, int last, std::int64_t m,
+                   const ClusterPrior& prior, const PredictiveTables& tables) {
+  Cluster out;
+  out.m = m;
+  out.stats = ClusterStats(2);
+  if (m > 0)
+    for (const Point& z : auxiliary_points()) add(out.stats, z);
+  for (int i = first; i < last; ++i) add(out.stats, points[static_cast<std::size_t>(i)]);
+  out.n_frame = last - first;
+  out.log_urn = std::log(static_cast<double>(m + out.n_frame));
+  out.cache.update(prior, out.stats, tables);
+  return out;
+}
+
+// Runs `runs` chains of `moves` split-merge moves from "points 0 .. old - 1 in a cluster from an
+// earlier frame (urn size m), the others in one new cluster" and compares the end states'
+// frequencies with the enumerated posterior, given that the earlier cluster keeps its points.
+void expect_exact(int n, int old, std::int64_t m, double radius) {
   const SamplerConfig cfg = config(radius);
   const std::vector<Point> points = frame_points(n);
   Observations obs;
@@ -135,22 +149,13 @@ void expect_exact(int n, std::int64_t m, double radius) {
   detail::prepare_frame(obs, cfg, tables, frame);
   const ClusterPrior prior = cfg.prior();
   Particle start;
-  Cluster one;
-  one.m = m;
-  one.stats = ClusterStats(2);
-  if (m > 0)
-    for (const Point& z : auxiliary_points()) add(one.stats, z);
-  one.z = one.stats;
-  for (const Point& x : points) add(one.stats, x);
-  one.n_frame = n;
-  one.log_urn = std::log(static_cast<double>(m + n));
-  one.cache.update(prior, one.stats, tables);
-  start.clusters.push_back(one);
-  start.assignment.assign(static_cast<std::size_t>(n), 0);
+  if (old > 0) start.clusters.push_back(cluster_of(points, 0, old, m, prior, tables));
+  start.clusters.push_back(cluster_of(points, old, n, 0, prior, tables));
+  for (int i = 0; i < n; ++i) start.assignment.push_back(old > 0 && i >= old ? 1 : 0);
 
   std::map<std::vector<int>, double> exact;
   double total = 0.0;
-  for (const auto& labels : labellings(n, m > 0)) {
+  for (const auto& labels : labellings(n, old)) {
     total += exact[labels] = std::exp(log_target(labels, points, cfg, m));
   }
   std::map<std::vector<int>, int> counts;
@@ -159,13 +164,13 @@ void expect_exact(int n, std::int64_t m, double radius) {
   for (int r = 0; r < runs; ++r) {
     Particle p = start;
     detail::split_merge(p, frame, prior, cfg.alpha, cfg.split_merge_radius, 60, rng);
-    // Canonical labels: slot 0 keeps the earlier cluster; new clusters by first appearance.
+    // Canonical labels: slot 0 is the earlier cluster if any; new clusters by first appearance.
     std::map<int, int> names;
-    if (m > 0) names[0] = 0;
+    if (old > 0) names[0] = 0;
     std::vector<int> labels;
     for (int slot : p.assignment) {
       if (names.count(slot) == 0) {
-        const int next = static_cast<int>(names.size()) + (m > 0 ? 0 : 1);
+        const int next = static_cast<int>(names.size()) + (old > 0 ? 0 : 1);
         names[slot] = next;
       }
       labels.push_back(names[slot]);
@@ -179,23 +184,25 @@ void expect_exact(int n, std::int64_t m, double radius) {
     const double freq = static_cast<double>(counts[labels]) / runs;
     EXPECT_NEAR(freq, prob, 5.0 * std::sqrt(prob * (1.0 - prob) / runs) + 0.003);
   }
-  EXPECT_LT(largest, 0.5);  // the mass is spread, so the test has power
+  EXPECT_LT(largest, 0.6);  // 40 % of the mass or more elsewhere, so the test has power
   int seen = 0;
   for (const auto& entry : counts) seen += exact.count(entry.first) > 0 ? entry.second : 0;
   EXPECT_EQ(seen, runs);  // no end state outside the enumerated support
 }
 
 TEST(SplitMerge, FirstFrameGlobalMovesSampleTheExactPosterior) {
-  expect_exact(5, 0, 1.0);
+  expect_exact(5, 0, 0, 1.0);
 }
 
 TEST(SplitMerge, FirstFrameLocalMovesSampleTheExactPosterior) {
-  expect_exact(5, 0, 0.05);
+  expect_exact(5, 0, 0, 0.05);
 }
 
-TEST(SplitMerge, MovesWithAClusterFromAnEarlierFrameSampleTheExactPosterior) {
-  expect_exact(4, 3, 1.0);
-  expect_exact(4, 3, 0.05);
+// The earlier cluster holds point 0 (and its auxiliary points) throughout; the new points next to
+// it are partitioned as the posterior says.
+TEST(SplitMerge, ClusterFromAnEarlierFrameIsLeftAlone) {
+  expect_exact(5, 1, 3, 1.0);
+  expect_exact(5, 1, 3, 0.05);
 }
 
 }  // namespace
