@@ -12,6 +12,7 @@ import sys
 import time
 
 import matplotlib
+import numpy
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -93,8 +94,25 @@ def landmarks_per_lap(frames, per_lap):
 
 
 def read_tum(path):
-    rows = [l.split() for l in open(path) if l.strip() and not l.startswith("#")]
-    return [[float(r[i]) for r in rows] for i in range(4)]
+    """Rows of (t, 4x4 pose) of a TUM file."""
+    poses = []
+    for line in open(path):
+        if not line.strip() or line.startswith("#"):
+            continue
+        t, x, y, z, qx, qy, qz, qw = map(float, line.split())
+        T = numpy.eye(4)
+        T[:3, :3] = [[1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qz * qw), 2 * (qx * qz + qy * qw)],
+                     [2 * (qx * qy + qz * qw), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qx * qw)],
+                     [2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy)]]
+        T[:3, 3] = [x, y, z]
+        poses.append((t, T))
+    return poses
+
+
+def in_world(poses, T_world_start):
+    """Positions of a trajectory that starts at the identity, moved to start at T_world_start."""
+    T0_inv = numpy.linalg.inv(poses[0][1])
+    return numpy.array([(T_world_start @ T0_inv @ T)[:3, 3] for _, T in poses])
 
 
 def map_points(db):
@@ -109,19 +127,23 @@ def plot_sequence(name, files, frames, gt, summary, docs):
     t0 = frames[0]["stamp"]
     times = [f["stamp"] - t0 for f in frames]
 
+    # The map frame is the base's true start pose: every trajectory is drawn from there.
+    truth = read_tum(gt)
+    start = truth[0][1]
     fig, ax = plt.subplots(figsize=(6, 5))
     for path, label, style in ((gt, "ground truth", "k-"), (files["est.txt"], "EKF", "b-"),
                                (files["odom.txt"], "odometry only", "r--")):
-        _, x, y, _ = read_tum(path)
-        ax.plot(x, y, style, lw=1, label=label)
+        xyz = in_world(read_tum(path), start)
+        ax.plot(xyz[:, 0], xyz[:, 1], style, lw=1, label=label)
     landmarks = map_points(files["db"])["landmarks"]
-    ax.scatter([l["mean"][0] for l in landmarks], [l["mean"][1] for l in landmarks], s=12,
+    means = numpy.array([start[:3, :3] @ l["mean"] + start[:3, 3] for l in landmarks])
+    ax.scatter(means[:, 0], means[:, 1], s=12,
                c=[l["display_rgb"] for l in landmarks],
                edgecolors="k", linewidths=0.3, label="landmarks")
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    ax.set_title(f"{name}: top view (map frame; odometry in its own frame)")
+    ax.set_title(f"{name}: top view from the true start pose")
     ax.legend(fontsize=7)
     paths["top view"] = save(fig, docs, f"{name}_top.png")
 

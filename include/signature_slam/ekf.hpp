@@ -6,8 +6,10 @@
 // [dp (map frame), dtheta (base frame, R = R_nominal Exp(dtheta))]).
 //
 // Bounded cost: at most `max_active_landmarks` landmarks are in the state; a landmark unseen for
-// `eviction_age_s` leaves it and re-enters through the inverse measurement model, under the same
-// id, when it is observed again. Per-frame cost depends on the active landmarks only.
+// `eviction_age_s` leaves it, keeping its last estimate and marginal covariance, and re-enters
+// with them, under the same id, when it is observed again: the measurement then corrects the pose
+// (a loop closed after a long absence). A landmark of an earlier session enters the same way from
+// the estimate given to add_known_landmark. Per-frame cost depends on the active landmarks only.
 #pragma once
 
 #include <Eigen/Core>
@@ -16,7 +18,6 @@
 #include <optional>
 #include <string>
 #include <unordered_map>
-#include <unordered_set>
 #include <vector>
 
 #include "signature_slam/config.hpp"
@@ -96,7 +97,7 @@ struct LandmarkMeasurement {
 enum class MeasurementStatus {
   kAccepted,         // EKF update applied
   kAdded,            // new landmark entered the state (inverse measurement model)
-  kReinserted,       // an evicted landmark re-entered the state (inverse measurement model)
+  kReinserted,       // a dormant landmark re-entered with its estimate and updated the filter
   kGated,            // Mahalanobis distance above ekf/gate_chi2: association rejected
   kInvalid,          // NaN/inf position or covariance, or no points: rejected
   kUnknownLandmark,  // update for an id that was never in the state: rejected
@@ -141,8 +142,10 @@ class EkfSlam {
   /// unchanged, for a non-finite or non-rigid increment or a stamp before the last one.
   void predict(const Eigen::Isometry3d& T_prev_curr, StampNs stamp);
 
-  /// Sequential EKF updates (Joseph form) with the matched landmarks of one frame. An id that was
-  /// evicted re-enters the state; an id never seen is rejected. Landmarks unseen for
+  /// Sequential EKF updates (Joseph form) with the matched landmarks of one frame. A dormant id
+  /// (evicted, or given to add_known_landmark) re-enters the state with its stored estimate,
+  /// uncorrelated with the rest, and is then updated (kReinserted, or kGated leaving it in the
+  /// state); an id never seen is rejected. Landmarks unseen for
   /// ekf/eviction_age_s leave the state afterwards. Throws std::invalid_argument, state
   /// unchanged, for a stamp before the last one.
   EkfFrameResult update(StampNs stamp, const std::vector<LandmarkMeasurement>& matched);
@@ -150,6 +153,17 @@ class EkfSlam {
   /// New landmarks enter the state through the inverse measurement model. When the state is
   /// full the least recently seen landmark not seen at `stamp` is evicted to make room.
   EkfFrameResult add_landmarks(StampNs stamp, const std::vector<LandmarkMeasurement>& fresh);
+
+  /// Makes `id` dormant with the estimate `position` (m, map frame) and its covariance (m^2): a
+  /// landmark of an earlier session, which re-enters at its first match. Throws
+  /// std::invalid_argument, state unchanged, for an id in the state or already dormant, or a
+  /// non-finite position or covariance that is not symmetric positive definite.
+  void add_known_landmark(std::uint64_t id, const Eigen::Vector3d& position,
+                          const Eigen::Matrix3d& covariance);
+  /// Whether `id` is in the state or dormant.
+  bool knows_landmark(std::uint64_t id) const {
+    return slots_.count(id) > 0 || dormant_.count(id) > 0;
+  }
 
   PoseModel pose_model() const { return model_; }
   const Eigen::Isometry3d& T_map_base() const { return T_map_base_; }
@@ -177,8 +191,15 @@ class EkfSlam {
   void correct(const Eigen::MatrixXd& M, const Eigen::Matrix3d& S, const Eigen::MatrixXd& K,
                const Eigen::Vector3d& nu);
   std::optional<std::size_t> least_recently_seen_before(StampNs stamp) const;
+  struct Estimate {
+    Eigen::Vector3d position;    // m, map frame
+    Eigen::Matrix3d covariance;  // m^2, marginal
+  };
   MeasurementOutcome insert(const LandmarkMeasurement& m, StampNs stamp, MeasurementStatus ok,
                             EkfFrameResult& result);
+  MeasurementOutcome reenter(const LandmarkMeasurement& m, StampNs stamp, EkfFrameResult& result);
+  bool make_room(StampNs stamp, EkfFrameResult& result);
+  void insert_estimate(std::uint64_t id, const Estimate& e, StampNs stamp);
   void insert_prepared(std::uint64_t id, const Prepared& p, StampNs stamp);
   void evict_slot(std::size_t slot, EkfFrameResult& result);
   void evict_stale(StampNs stamp, EkfFrameResult& result);
@@ -199,7 +220,7 @@ class EkfSlam {
   std::vector<std::uint64_t> slot_ids_;     // landmark id per slot
   std::vector<StampNs> last_seen_;          // ns, per slot
   std::unordered_map<std::uint64_t, std::size_t> slots_;
-  std::unordered_set<std::uint64_t> evicted_ids_;
+  std::unordered_map<std::uint64_t, Estimate> dormant_;  // evicted or of an earlier session
   std::optional<StampNs> last_stamp_;
   EkfCounters counters_;
 };

@@ -23,7 +23,10 @@ struct PipelineOptions {
   int seed = 1;                  // integer, seed of the one random generator of the run
   int min_landmark_points = 30;  // points, smaller clusters are shown but never mapped
   // A wall or floor segment is not a landmark: the mean of its visible part slides with the view.
-  double max_landmark_std = 0.3;    // m, clusters whose largest axis std is above are not mapped
+  double max_landmark_std = 0.3;  // m, clusters whose largest axis std is above are not mapped
+  // The map stores no position uncertainty: a landmark of an earlier session enters the filter at
+  // its stored mean with this std on each axis, and its first match relocalises the robot.
+  double map_landmark_std = 0.05;   // m, > 0
   bool use_odometry = true;         // switch, false: constant-pose motion model (no odometry)
   double no_odometry_trans = 0.05;  // m, translation noise std per frame without odometry
   double no_odometry_rot = 0.05;    // rad, rotation noise std per frame without odometry
@@ -34,6 +37,7 @@ struct PipelineOptions {
     v("seed", seed);
     v("min_landmark_points", min_landmark_points);
     v("max_landmark_std", max_landmark_std);
+    v("map_landmark_std", map_landmark_std);
     v("use_odometry", use_odometry);
     v("no_odometry_trans", no_odometry_trans);
     v("no_odometry_rot", no_odometry_rot);

@@ -1,5 +1,6 @@
 // EkfSlam: construction, prediction (MODEL.md section 7), accessors and the storage of the joint
 // covariance (its lower triangle only, so that every update keeps it exactly symmetric).
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -68,6 +69,20 @@ Eigen::MatrixXd EkfSlam::pose_covariance() const {
 
 Eigen::MatrixXd EkfSlam::covariance() const {
   return P_.topLeftCorner(dim_, dim_).selfadjointView<Eigen::Lower>();
+}
+
+void EkfSlam::add_known_landmark(std::uint64_t id, const Eigen::Vector3d& position,
+                                 const Eigen::Matrix3d& covariance) {
+  const std::string what = "add_known_landmark " + std::to_string(id) + ": ";
+  if (knows_landmark(id)) throw std::invalid_argument(what + "the filter already knows this id");
+  if (!position.allFinite()) throw std::invalid_argument(what + "position not finite");
+  const bool symmetric =
+      covariance.allFinite() && (covariance - covariance.transpose()).cwiseAbs().maxCoeff() <=
+                                    1e-12 * std::max(1.0, covariance.cwiseAbs().maxCoeff());
+  if (!symmetric || Eigen::LLT<Eigen::Matrix3d>(covariance).info() != Eigen::Success) {
+    throw std::invalid_argument(what + "covariance not symmetric positive definite");
+  }
+  dormant_[id] = {position, covariance};
 }
 
 Eigen::Vector3d EkfSlam::landmark_position(std::uint64_t id) const {

@@ -50,8 +50,8 @@ EkfFrameResult EkfSlam::update(StampNs stamp, const std::vector<LandmarkMeasurem
     MeasurementOutcome outcome{m.landmark_id, MeasurementStatus::kUnknownLandmark, 0.0};
     if (slots_.count(m.landmark_id) > 0) {
       outcome = update_one(m, stamp);
-    } else if (evicted_ids_.count(m.landmark_id) > 0) {
-      outcome = insert(m, stamp, MeasurementStatus::kReinserted, result);
+    } else if (dormant_.count(m.landmark_id) > 0) {
+      outcome = reenter(m, stamp, result);
     }
     count(outcome.status);
     result.outcomes.push_back(outcome);
@@ -67,10 +67,10 @@ EkfFrameResult EkfSlam::add_landmarks(StampNs stamp,
   EkfFrameResult result;
   for (const LandmarkMeasurement& m : fresh) {
     MeasurementOutcome outcome{m.landmark_id, MeasurementStatus::kDuplicate, 0.0};
-    if (slots_.count(m.landmark_id) == 0) {
-      const bool known = evicted_ids_.count(m.landmark_id) > 0;
-      outcome = insert(m, stamp, known ? MeasurementStatus::kReinserted : MeasurementStatus::kAdded,
-                       result);
+    if (dormant_.count(m.landmark_id) > 0) {
+      outcome = reenter(m, stamp, result);
+    } else if (slots_.count(m.landmark_id) == 0) {
+      outcome = insert(m, stamp, MeasurementStatus::kAdded, result);
     }
     count(outcome.status);
     result.outcomes.push_back(outcome);
@@ -138,17 +138,51 @@ MeasurementOutcome EkfSlam::insert(const LandmarkMeasurement& m, StampNs stamp,
   MeasurementOutcome outcome{m.landmark_id, MeasurementStatus::kInvalid, 0.0};
   const std::optional<Prepared> prep = prepare(m);
   if (!prep) return outcome;
-  if (slots_.size() >= static_cast<std::size_t>(config_.max_active_landmarks)) {
-    const std::optional<std::size_t> oldest = least_recently_seen_before(stamp);
-    if (!oldest) {
-      outcome.status = MeasurementStatus::kStateFull;
-      return outcome;
-    }
-    evict_slot(*oldest, result);
+  if (!make_room(stamp, result)) {
+    outcome.status = MeasurementStatus::kStateFull;
+    return outcome;
   }
   insert_prepared(m.landmark_id, *prep, stamp);
   outcome.status = ok;
   return outcome;
+}
+
+MeasurementOutcome EkfSlam::reenter(const LandmarkMeasurement& m, StampNs stamp,
+                                    EkfFrameResult& result) {
+  MeasurementOutcome outcome{m.landmark_id, MeasurementStatus::kInvalid, 0.0};
+  if (!prepare(m)) return outcome;
+  if (!make_room(stamp, result)) {
+    outcome.status = MeasurementStatus::kStateFull;
+    return outcome;
+  }
+  const auto dormant = dormant_.find(m.landmark_id);
+  insert_estimate(m.landmark_id, dormant->second, stamp);
+  dormant_.erase(dormant);
+  outcome = update_one(m, stamp);
+  if (outcome.status == MeasurementStatus::kAccepted)
+    outcome.status = MeasurementStatus::kReinserted;
+  return outcome;
+}
+
+// At the cap, evicts the least recently seen landmark not seen at `stamp`; false if there is none.
+bool EkfSlam::make_room(StampNs stamp, EkfFrameResult& result) {
+  if (slots_.size() < static_cast<std::size_t>(config_.max_active_landmarks)) return true;
+  const std::optional<std::size_t> oldest = least_recently_seen_before(stamp);
+  if (!oldest) return false;
+  evict_slot(*oldest, result);
+  return true;
+}
+
+// A landmark uncorrelated with the rest of the state: its own block only.
+void EkfSlam::insert_estimate(std::uint64_t id, const Estimate& e, StampNs stamp) {
+  reserve(dim_ + 3);
+  P_.block(dim_, 0, 3, dim_).setZero();
+  P_.block<3, 3>(dim_, dim_) = e.covariance;
+  dim_ += 3;
+  slots_[id] = positions_.size();
+  positions_.push_back(e.position);
+  slot_ids_.push_back(id);
+  last_seen_.push_back(stamp);
 }
 
 void EkfSlam::insert_prepared(std::uint64_t id, const Prepared& prep, StampNs stamp) {
@@ -167,12 +201,13 @@ void EkfSlam::insert_prepared(std::uint64_t id, const Prepared& prep, StampNs st
   positions_.push_back(ekf::inverse_observe(T_map_base_, prep.z));
   slot_ids_.push_back(id);
   last_seen_.push_back(stamp);
-  evicted_ids_.erase(id);
 }
 
 void EkfSlam::evict_slot(std::size_t slot, EkfFrameResult& result) {
   const std::size_t last = slot_ids_.size() - 1;
   const std::uint64_t id = slot_ids_[slot];
+  const Eigen::Index c_slot = pose_dim_ + 3 * static_cast<Eigen::Index>(slot);
+  dormant_[id] = {positions_[slot], sym_cols(c_slot, 3).middleRows(c_slot, 3)};
   if (slot != last) {
     // The last landmark moves into the freed slot: its rows and columns, its own block onto the
     // diagonal.
@@ -193,7 +228,6 @@ void EkfSlam::evict_slot(std::size_t slot, EkfFrameResult& result) {
   slot_ids_.pop_back();
   last_seen_.pop_back();
   slots_.erase(id);
-  evicted_ids_.insert(id);
   result.evicted.push_back(id);
   ++counters_.evicted;
 }

@@ -115,13 +115,19 @@ std::vector<ClusterSummary> Pipeline::mappable(FrameReport& report) const {
 
 void Pipeline::correct(FrameReport& report, const std::vector<ClusterSummary>& mapped,
                        const Eigen::Isometry3d& T_map_camera) {
-  // A matched landmark the filter holds is an update; a new one, or one the filter never held
-  // (a landmark of an earlier session, or evicted), enters through the inverse model.
+  // A matched landmark is an update: one the filter does not know yet (of an earlier session)
+  // first enters it at its stored mean. A new landmark enters through the inverse model.
   std::vector<LandmarkMeasurement> batch[2];
   std::vector<std::size_t> index[2];
+  const double s = config_.pipeline.map_landmark_std;
   for (std::size_t i = 0; i < report.decisions.size(); ++i) {
     const ClusterDecision& decision = report.decisions[i];
-    const int add = (decision.is_new || !ekf_.has_landmark(decision.landmark_id)) ? 1 : 0;
+    if (!decision.is_new && !ekf_.knows_landmark(decision.landmark_id)) {
+      ekf_.add_known_landmark(decision.landmark_id,
+                              map_.get(decision.landmark_id).mean.cast<double>(),
+                              s * s * Eigen::Matrix3d::Identity());
+    }
+    const int add = decision.is_new ? 1 : 0;
     batch[add].push_back(measurement(mapped[i], decision.landmark_id, T_map_camera));
     index[add].push_back(i);
   }

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 
 #include "ekf_fixtures.hpp"
 
@@ -35,6 +37,74 @@ TEST(EkfSlam, LongUnseenLandmarksLeaveAndReEnterByTheSameId) {
   EXPECT_TRUE(ekf.has_landmark(1));
   EXPECT_EQ(ekf.counters().evicted, 1u);
   EXPECT_EQ(ekf.counters().reinserted, 1u);
+}
+
+// The robot stands at the origin; odometry claims it drove 1 m along x. A landmark seen before
+// the drift re-enters from its stored estimate (evicted, or of an earlier session) and pulls the
+// pose back: with prior variance Pl, pose variance Pp and noise R on x, the pose moves back by
+// Pp / (Pp + Pl + R) of the error, nearly all of it here: odometry noise 0.4 m per metre gives
+// Pp ~ 0.4^2 (the 1 m innovation passes the gate: 1 / 0.16 = 6.25 < 11.345), Pl and R ~ 0.01^2.
+EkfConfig reentry_config() {
+  EkfConfig cfg;
+  cfg.odom_trans_per_m = 0.4;
+  cfg.eviction_age_s = 5.0;
+  cfg.meas_view_share = 0.0;
+  return cfg;
+}
+
+LandmarkMeasurement precise(std::uint64_t id, const Eigen::Vector3d& z) {
+  LandmarkMeasurement m = base_measurement(id, z);
+  m.covariance = 1e-4 * Eigen::Matrix3d::Identity();
+  return m;
+}
+
+// One odometry increment of 1 m at 6 s (one increment: its variance is (0.4 m)^2).
+void drive_one_metre(EkfSlam& ekf) {
+  ekf.predict(Eigen::Isometry3d(Eigen::Translation3d(1.0, 0, 0)), 6 * kSecond);
+}
+
+TEST(EkfSlam, AnEvictedLandmarkReEntersWithItsEstimateAndCorrectsThePose) {
+  EkfSlam ekf(reentry_config());
+  ekf.add_landmarks(0, {precise(1, {2.0, 0.5, 0.3})});
+  const Eigen::Vector3d stored = ekf.landmark_position(1);
+  drive_one_metre(ekf);
+  EkfFrameResult r = ekf.add_landmarks(6 * kSecond + 1, {precise(2, {1.0, -1.0, 0.2})});
+  ASSERT_EQ(r.evicted, std::vector<std::uint64_t>{1});
+  EXPECT_TRUE(ekf.knows_landmark(1));
+  const double before = ekf.T_map_base().translation().x();
+  r = ekf.update(7 * kSecond, {precise(1, {2.0, 0.5, 0.3})});
+  EXPECT_EQ(r.outcomes.at(0).status, MeasurementStatus::kReinserted);
+  EXPECT_LT(std::abs(ekf.T_map_base().translation().x()), 0.5 * std::abs(before));
+  EXPECT_LT((ekf.landmark_position(1) - stored).norm(), 0.05);
+  EXPECT_EQ(ekf.counters().reinserted, 1u);
+}
+
+TEST(EkfSlam, ALandmarkOfAnEarlierSessionRelocalises) {
+  EkfSlam ekf(reentry_config());
+  drive_one_metre(ekf);
+  ekf.add_known_landmark(9, {2.0, 0.5, 0.3}, 1e-4 * Eigen::Matrix3d::Identity());
+  EXPECT_FALSE(ekf.has_landmark(9));
+  EXPECT_TRUE(ekf.knows_landmark(9));
+  const EkfFrameResult r = ekf.update(7 * kSecond, {precise(9, {2.0, 0.5, 0.3})});
+  EXPECT_EQ(r.outcomes.at(0).status, MeasurementStatus::kReinserted);
+  EXPECT_LT(std::abs(ekf.T_map_base().translation().x()), 0.5);
+  EXPECT_TRUE(ekf.has_landmark(9));
+}
+
+TEST(EkfSlam, BadKnownLandmarksAreRefusedAndLeaveTheStateUnchanged) {
+  EkfSlam ekf(reentry_config());
+  ekf.add_landmarks(0, {precise(1, {2.0, 0.5, 0.3})});
+  const Snapshot before(ekf);
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  EXPECT_THROW(ekf.add_known_landmark(1, {1, 0, 0}, I), std::invalid_argument);  // in the state
+  EXPECT_THROW(ekf.add_known_landmark(2, {std::nan(""), 0, 0}, I), std::invalid_argument);
+  EXPECT_THROW(ekf.add_known_landmark(2, {1, 0, 0}, -I), std::invalid_argument);
+  Eigen::Matrix3d skew = I;
+  skew(0, 1) = 0.5;
+  EXPECT_THROW(ekf.add_known_landmark(2, {1, 0, 0}, skew), std::invalid_argument);
+  ekf.add_known_landmark(2, {1, 0, 0}, I);
+  EXPECT_THROW(ekf.add_known_landmark(2, {1, 0, 0}, I), std::invalid_argument);  // dormant
+  before.expect_same(ekf);
 }
 
 // The 3 x 3 block of P between landmarks a and b, the landmarks ordered as `ids`.

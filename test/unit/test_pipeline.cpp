@@ -128,6 +128,49 @@ TEST(Pipeline, ReloadedMapContinuesItsIds) {
   std::remove(path.c_str());
 }
 
+// Odometry whose wheels over-read by 5% (the filter models 5% per metre): every increment's
+// translation scaled.
+std::vector<Eigen::Isometry3d> over_reading(const std::vector<SimulatedFrame>& sequence) {
+  std::vector<Eigen::Isometry3d> out{sequence.front().T_odom_base};
+  for (std::size_t i = 1; i < sequence.size(); ++i) {
+    Eigen::Isometry3d step = sequence[i - 1].T_odom_base.inverse() * sequence[i].T_odom_base;
+    step.translation() *= 1.05;
+    out.push_back(out.back() * step);
+  }
+  return out;
+}
+
+// Mean position error of a session with the over-reading odometry, against the truth.
+double session_error(Pipeline& pipeline, const std::vector<SimulatedFrame>& sequence) {
+  const std::vector<Eigen::Isometry3d> odometry = over_reading(sequence);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < sequence.size(); ++i) {
+    const FrameReport r = pipeline.process(sequence[i].cloud, odometry[i]);
+    const Eigen::Isometry3d truth = sequence.front().T_map_base.inverse() * sequence[i].T_map_base;
+    sum += (r.T_map_base.translation() - truth.translation()).norm();
+  }
+  return sum / static_cast<double>(sequence.size());
+}
+
+TEST(Pipeline, ALoadedMapRelocalisesTheNextSession) {
+  // Session 1 maps with the true odometry; session 2 drives the same stretch with wheels that
+  // over-read. Matched against session 1's landmarks (which enter the filter at their stored
+  // means) it stays nearer the truth than the same session mapping from scratch (measured: 8.3 cm
+  // against 10.3 cm mean error; entering the old landmarks as new ones gives the same as alone).
+  const auto sequence = frames(40);
+  Pipeline first(config(), mounting());
+  for (const SimulatedFrame& f : sequence) first.process(f.cloud, f.T_odom_base);
+  const std::string path = ::testing::TempDir() + "/pipeline_relocalise.db";
+  first.map().save(path);
+  Pipeline with_map(config(), mounting(), MapStore::load(path));
+  Pipeline from_scratch(config(), mounting());
+  const double relocalised = session_error(with_map, sequence);
+  const double alone = session_error(from_scratch, sequence);
+  EXPECT_LT(relocalised, 0.9 * alone) << relocalised << " vs " << alone;
+  EXPECT_GT(with_map.filter().counters().reinserted, 0u);
+  std::remove(path.c_str());
+}
+
 TEST(Pipeline, FramesWithoutPointsAndWithoutOdometry) {
   PipelineConfig c = config();
   c.pipeline.use_odometry = false;
