@@ -55,6 +55,7 @@ ekf:
 pipeline:
   seed: 1                    # integer: seed of the one random generator of a run
   min_landmark_points: 30    # points: smaller clusters are shown but never become landmarks
+  border_margin: 8           # px: clusters with a point this near the image border (cut by the view) are never mapped; 0 = off
   map_landmark_std: 0.05     # m: position std a landmark of a loaded map (earlier session) enters the filter with
   max_landmark_std: 0.3      # m: clusters with a larger std along their longest axis (walls, floor) are never mapped
   use_odometry: true         # switch: false runs a constant-pose motion model (no odometry tf)

@@ -24,6 +24,10 @@ struct PipelineOptions {
   int min_landmark_points = 30;  // points, smaller clusters are shown but never mapped
   // A wall or floor segment is not a landmark: the mean of its visible part slides with the view.
   double max_landmark_std = 0.3;  // m, clusters whose largest axis std is above are not mapped
+  // A cluster cut by the edge of the image is not seen whole: its mean moves with the camera (a
+  // wall strip, an object entering the view). Clusters with a point this near the border of an
+  // organised cloud are not mapped (0: no check; unorganised clouds are never checked).
+  int border_margin = 8;  // px
   // The map stores no position uncertainty: a landmark of an earlier session enters the filter at
   // its stored mean with this std on each axis, and its first match relocalises the robot.
   double map_landmark_std = 0.05;   // m, > 0
@@ -37,6 +41,7 @@ struct PipelineOptions {
     v("seed", seed);
     v("min_landmark_points", min_landmark_points);
     v("max_landmark_std", max_landmark_std);
+    v("border_margin", border_margin);
     v("map_landmark_std", map_landmark_std);
     v("use_odometry", use_odometry);
     v("no_odometry_trans", no_odometry_trans);
@@ -103,7 +108,7 @@ class Pipeline {
 
  private:
   void predict(const Eigen::Isometry3d& T_odom_base, StampNs stamp);
-  std::vector<ClusterSummary> mappable(FrameReport& report) const;
+  std::vector<ClusterSummary> mappable(const RawCloud& cloud, FrameReport& report) const;
   void correct(FrameReport& report, const std::vector<ClusterSummary>& mapped,
                const Eigen::Isometry3d& T_map_camera);
 

@@ -1,6 +1,7 @@
 #include "signature_slam/pipeline.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 
 #include "signature_slam/stopwatch.hpp"
 
@@ -43,6 +44,26 @@ double largest_variance(const Eigen::Matrix3d& sigma) {
       .maxCoeff();
 }
 
+// Per observation row: whether a raw point of its voxel lies within `margin` pixels of the border
+// of the organised cloud (all false for an unorganised cloud or margin 0).
+std::vector<bool> rows_at_border(const RawCloud& cloud, const FeatureResult& features, int margin) {
+  std::vector<bool> cut(features.obs.size(), false);
+  const auto m = static_cast<std::uint32_t>(margin);
+  if (cloud.height <= 1 || m == 0 || features.point_of_raw.size() != cloud.size()) return cut;
+  const auto mark = [&](std::uint32_t u, std::uint32_t v) {
+    const std::int32_t row = features.point_of_raw[static_cast<std::size_t>(v) * cloud.width + u];
+    if (row >= 0) cut[static_cast<std::size_t>(row)] = true;
+  };
+  for (std::uint32_t v = 0; v < cloud.height; ++v) {
+    const bool edge_row = v < m || v + m >= cloud.height;
+    for (std::uint32_t u = 0; u < cloud.width; ++u) {
+      if (edge_row || u < m || u + m >= cloud.width) mark(u, v);
+      if (!edge_row && u + 1 == m && cloud.width > 2 * m) u = cloud.width - m - 1;
+    }
+  }
+  return cut;
+}
+
 }  // namespace
 
 Pipeline::Pipeline(const PipelineConfig& config, const Eigen::Isometry3d& T_base_camera,
@@ -76,7 +97,7 @@ FrameReport Pipeline::process(const RawCloud& cloud, const Eigen::Isometry3d& T_
   report.ms.sampling = watch.ms();
 
   watch = Stopwatch();
-  const std::vector<ClusterSummary> mapped = mappable(report);
+  const std::vector<ClusterSummary> mapped = mappable(cloud, report);
   report.decisions = decision_.process(mapped, cloud.stamp_ns);  // lines 5-12
   report.ms.decision = watch.ms();
 
@@ -99,14 +120,21 @@ void Pipeline::predict(const Eigen::Isometry3d& T_odom_base, StampNs stamp) {
   T_odom_base_ = odometry;
 }
 
-// The clusters that become landmarks: enough points, and compact (not a wall or the floor).
-std::vector<ClusterSummary> Pipeline::mappable(FrameReport& report) const {
+// The clusters that become landmarks: enough points, compact (not a wall or the floor) and not
+// cut by the image border.
+std::vector<ClusterSummary> Pipeline::mappable(const RawCloud& cloud, FrameReport& report) const {
+  const std::vector<bool> cut =
+      rows_at_border(cloud, report.features, config_.pipeline.border_margin);
   std::vector<ClusterSummary> out;
   const auto min_points = static_cast<std::size_t>(config_.pipeline.min_landmark_points);
   const double max_variance = config_.pipeline.max_landmark_std * config_.pipeline.max_landmark_std;
   for (std::size_t i = 0; i < report.clusters.size(); ++i) {
     const ClusterSummary& c = report.clusters[i];
     if (c.n_points < min_points || largest_variance(c.sigma) > max_variance) continue;
+    if (std::any_of(c.point_indices.begin(), c.point_indices.end(),
+                    [&](std::uint32_t row) { return cut[row]; })) {
+      continue;
+    }
     report.mapped.push_back(i);
     out.push_back(c);
   }

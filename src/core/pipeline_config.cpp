@@ -6,6 +6,7 @@ namespace signature_slam {
 
 void PipelineOptions::validate() const {
   require(min_landmark_points >= 1, "pipeline/min_landmark_points", "must be >= 1");
+  require(border_margin >= 0, "pipeline/border_margin", "must be >= 0");
   require(map_landmark_std > 0.0 && std::isfinite(map_landmark_std), "pipeline/map_landmark_std",
           "must be > 0");
   require(max_landmark_std > 0.0 && std::isfinite(max_landmark_std), "pipeline/max_landmark_std",

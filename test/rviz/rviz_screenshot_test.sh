@@ -27,7 +27,7 @@ rosrun signature_slam simulate_bag --out "$out/sim.bag" --config "$repo/config/d
 # points) switched off, so that pixels in the landmarks' colours can only be landmarks.
 /usr/bin/python3 "$here/check_screenshot.py" --landmarks-only "$repo/config/slam.rviz" >"$out/landmarks.rviz"
 roslaunch -p "$port" signature_slam play_bag.launch bag:="$out/sim.bag" rviz:=true rate:=0.1 \
-  config:="$repo/config/demo.yaml" rviz_config:="$out/landmarks.rviz" >"$out/launch.log" 2>&1 &
+  rviz_config:="$out/landmarks.rviz" >"$out/launch.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 1 240); do
   grep -q "player-.*process has finished" "$out/launch.log" && break

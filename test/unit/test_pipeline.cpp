@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <set>
 
 #include "signature_slam/pipeline.hpp"
 #include "signature_slam/simulator.hpp"
@@ -36,15 +38,11 @@ Eigen::Isometry3d mounting() {
   return kinect_mounting(config);
 }
 
-// config/demo.yaml's settings for the simulated room, with a smaller minimum cluster for the
-// 160 x 120 images.
+// The defaults, with the floor and walls removed (four planes) and a smaller minimum cluster for
+// the 160 x 120 images.
 PipelineConfig config() {
   PipelineConfig c;
-  c.features.plane_removal = true;
   c.features.plane_count = 4;
-  c.decision.search_radius = 0.6;
-  c.decision.max_gaussian_w2 = 0.25;
-  c.decision.max_gaussian_kl = 5.0;
   c.pipeline.min_landmark_points = 10;
   return c;
 }
@@ -99,6 +97,7 @@ TEST(Pipeline, WallsAndFloorAreNeverMapped) {
   // every cluster narrower than the limit with enough points must be.
   PipelineConfig c = config();
   c.features.plane_removal = false;
+  c.pipeline.border_margin = 0;  // this test is about the std alone
   Pipeline pipeline(c, mounting());
   std::size_t wide = 0;
   for (const SimulatedFrame& f : frames(6)) {
@@ -113,6 +112,45 @@ TEST(Pipeline, WallsAndFloorAreNeverMapped) {
     }
   }
   EXPECT_GT(wide, 0u);  // the room's structure was there to be refused
+}
+
+// Mapped clusters with a raw point within `margin` pixels of the image border.
+std::size_t mapped_at_border(const SimulatedFrame& f, const FrameReport& r, std::uint32_t margin) {
+  std::set<std::int32_t> border_rows;
+  const RawCloud& c = f.cloud;
+  for (std::uint32_t v = 0; v < c.height; ++v) {
+    for (std::uint32_t u = 0; u < c.width; ++u) {
+      const bool border =
+          u < margin || v < margin || u + margin >= c.width || v + margin >= c.height;
+      if (border) border_rows.insert(r.features.point_of_raw[v * c.width + u]);
+    }
+  }
+  std::size_t n = 0;
+  for (const std::size_t i : r.mapped) {
+    const auto& rows = r.clusters[i].point_indices;
+    n += std::any_of(rows.begin(), rows.end(), [&](std::uint32_t row) {
+      return border_rows.count(static_cast<std::int32_t>(row)) > 0;
+    });
+  }
+  return n;
+}
+
+TEST(Pipeline, ClustersCutByTheImageBorderAreNeverMapped) {
+  // With the check off some mapped cluster reaches the border (so the check has work to do).
+  PipelineConfig off = config();
+  off.pipeline.border_margin = 0;
+  Pipeline with(config(), mounting()), without(off, mounting());
+  std::size_t cut_with = 0, cut_without = 0, mapped_with = 0;
+  for (const SimulatedFrame& f : frames(8)) {
+    const FrameReport a = with.process(f.cloud, f.T_odom_base);
+    const FrameReport b = without.process(f.cloud, f.T_odom_base);
+    cut_with += mapped_at_border(f, a, 8);
+    cut_without += mapped_at_border(f, b, 8);
+    mapped_with += a.mapped.size();
+  }
+  EXPECT_EQ(cut_with, 0u);
+  EXPECT_GT(cut_without, 0u);
+  EXPECT_GT(mapped_with, 0u);
 }
 
 TEST(Pipeline, ReloadedMapContinuesItsIds) {
