@@ -38,7 +38,7 @@ simulator:
   depth_noise: 1.425e-3       # 1/m, sigma(z) = depth_noise * z^2 (Khoshelham and Oude Elberink 2012)
   colour_noise: 3.0           # 0-255 levels, std of the Gaussian noise on each colour channel
   camera_frame: camera_rgb_optical_frame  # name, frame_id of the clouds
-  # Odometry drift: Gaussian noise on each frame's increment, accumulated
-  odom_translation_noise: 0.02   # m/m, std of the forward and lateral error per metre driven
-  odom_rotation_noise: 0.02      # rad/rad, std of the heading error per radian turned
-  odom_rotation_per_metre: 0.01  # rad/m, std of the heading error per metre driven
+  # Odometry drift: Gaussian noise on each frame's increment, accumulated (the EKF's default model)
+  odom_translation_noise: 0.05   # m/m, std of the forward and lateral error per metre driven
+  odom_rotation_noise: 0.05      # rad/rad, std of the heading error per radian turned
+  odom_rotation_per_metre: 0.02  # rad/m, std of the heading error per metre driven

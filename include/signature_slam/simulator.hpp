@@ -66,9 +66,11 @@ struct SimulatorConfig {
   std::string camera_frame = "camera_rgb_optical_frame";  // name, RawCloud::frame_id
 
   // Odometry drift: each frame's increment gets Gaussian noise.
-  double odom_translation_noise = 0.02;   // m/m, std of forward and lateral error per metre
-  double odom_rotation_noise = 0.02;      // rad/rad, std of heading error per radian turned
-  double odom_rotation_per_metre = 0.01;  // rad/m, std of heading error per metre driven
+  // The defaults are the EKF's default odometry model (ekf/odom_trans_per_m, odom_rot_per_rad,
+  // odom_rot_per_m): a filter whose noise model matches the robot it runs on.
+  double odom_translation_noise = 0.05;   // m/m, std of forward and lateral error per metre
+  double odom_rotation_noise = 0.05;      // rad/rad, std of heading error per radian turned
+  double odom_rotation_per_metre = 0.02;  // rad/m, std of heading error per metre driven
 
   void validate() const;
 
