@@ -2,8 +2,10 @@
 //
 // State: the robot pose T_map_base and the 3-D positions of the active landmarks in the map
 // frame, with their full joint covariance. Two pose models: "planar" (x, y, yaw; a wheeled base
-// on the z = 0 plane, the thesis's Turtlebot) and "6dof" (position + rotation, error state
-// [dp (map frame), dtheta (base frame, R = R_nominal Exp(dtheta))]).
+// on the z = 0 plane, the thesis's Turtlebot) and "6dof" (position + rotation). The covariance is
+// that of the right-invariant error (ekf_models.hpp; Barrau & Bonnabel 2015), which keeps the
+// filter consistent where the plain EKF grows overconfident; pose_covariance() and
+// landmark_covariance() give it in physical coordinates.
 //
 // Bounded cost: at most `max_active_landmarks` landmarks are in the state; a landmark unseen for
 // `eviction_age_s` leaves it, keeping its last estimate and marginal covariance, and re-enters
@@ -168,13 +170,16 @@ class EkfSlam {
   PoseModel pose_model() const { return model_; }
   const Eigen::Isometry3d& T_map_base() const { return T_map_base_; }
   const Eigen::Isometry3d& T_base_camera() const { return T_base_camera_; }
-  /// Pose block of the covariance: planar (x, y, yaw); 6dof (dp map frame, dtheta base frame).
+  /// Covariance of the pose in physical coordinates: planar (x, y, yaw); 6dof (dp in the map
+  /// frame, dtheta in the base frame with R = R_estimate Exp(dtheta)).
   Eigen::MatrixXd pose_covariance() const;
-  /// The full joint covariance, pose first, then the landmarks in landmark_ids() order.
-  Eigen::MatrixXd covariance() const;
+  /// The joint covariance of the invariant error (ekf_models.hpp), pose first, then the
+  /// landmarks in landmark_ids() order.
+  Eigen::MatrixXd error_covariance() const;
   Eigen::Index state_dimension() const { return dim_; }
   std::vector<std::uint64_t> landmark_ids() const { return slot_ids_; }
   bool has_landmark(std::uint64_t id) const { return slots_.count(id) > 0; }
+  /// A landmark's position (m, map frame) and the marginal covariance of that position (m^2).
   /// Throw std::out_of_range for an id not in the state.
   Eigen::Vector3d landmark_position(std::uint64_t id) const;
   Eigen::Matrix3d landmark_covariance(std::uint64_t id) const;
@@ -191,6 +196,7 @@ class EkfSlam {
   void correct(const Eigen::MatrixXd& M, const Eigen::Matrix3d& S, const Eigen::MatrixXd& K,
                const Eigen::Vector3d& nu);
   std::optional<std::size_t> least_recently_seen_before(StampNs stamp) const;
+  Eigen::Matrix3d physical_covariance(std::size_t slot) const;
   struct Estimate {
     Eigen::Vector3d position;    // m, map frame
     Eigen::Matrix3d covariance;  // m^2, marginal
@@ -211,6 +217,7 @@ class EkfSlam {
   EkfConfig config_;
   PoseModel model_;
   Eigen::Index pose_dim_;
+  Eigen::Index rotation_row_;  // first row of the rotation error phi in the state
   Eigen::Isometry3d T_base_camera_;
   Eigen::Isometry3d T_map_base_ = Eigen::Isometry3d::Identity();
   // Lower triangle of the joint covariance, in the top-left dim_ x dim_ corner (capacity grows).

@@ -2,45 +2,23 @@
 // initialisation) and the measurement noise (MODEL.md section 7; thesis 5.3).
 #include <cmath>
 
+#include "ekf_error.hpp"
 #include "signature_slam/ekf_models.hpp"
-#include "so3.hpp"
 
 namespace signature_slam::ekf {
-namespace {
-
-// d Rz(yaw) / d yaw for Rz = [[c, -s, 0], [s, c, 0], [0, 0, 1]].
-Eigen::Matrix3d yaw_derivative(const Eigen::Matrix3d& R) {
-  const double cs = R(0, 0);
-  const double sn = R(1, 0);
-  Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
-  D << -sn, -cs, 0.0, cs, -sn, 0.0, 0.0, 0.0, 0.0;
-  return D;
-}
-
-}  // namespace
 
 Eigen::Vector3d observe(const Eigen::Isometry3d& T_map_base, const Eigen::Vector3d& m_map) {
   return T_map_base.linear().transpose() * (m_map - T_map_base.translation());
 }
 
-ObservationJacobians observation_jacobians(PoseModel model, const Eigen::Isometry3d& T_map_base,
-                                           const Eigen::Vector3d& m_map) {
+ObservationJacobians observation_jacobians(PoseModel model, const Eigen::Isometry3d& T_map_base) {
+  // m - p = Exp(phi) (m^ - p^) + J_l(phi) (rho_m - rho_p) and R^T = R^^T Exp(-phi), so
+  // z = z^ + R^^T (rho_m - rho_p) to first order: phi drops out, and so does every position.
   const Eigen::Matrix3d Rt = T_map_base.linear().transpose();
-  const Eigen::Vector3d d = m_map - T_map_base.translation();
   ObservationJacobians J;
   J.H_landmark = Rt;
-  if (model == PoseModel::kPlanar) {
-    // z = Rz^T (m - (x, y, 0)): dz/dx = -Rz^T e1, dz/dy = -Rz^T e2, dz/dyaw = (dRz/dyaw)^T d.
-    J.H_pose.resize(3, 3);
-    J.H_pose.col(0) = -Rt.col(0);
-    J.H_pose.col(1) = -Rt.col(1);
-    J.H_pose.col(2) = yaw_derivative(T_map_base.linear()).transpose() * d;
-    return J;
-  }
-  // z = Exp(-dtheta) R^T (m - p - dp) = z0 + [z0]x dtheta - R^T dp to first order.
-  J.H_pose.resize(3, 6);
-  J.H_pose.leftCols<3>() = -Rt;
-  J.H_pose.rightCols<3>() = skew(Rt * d);
+  J.H_pose = Eigen::MatrixXd::Zero(3, pose_dim(model));
+  J.H_pose.leftCols(translation_dim(model)) = -Rt * translation_embedding(model);
   return J;
 }
 
@@ -49,23 +27,13 @@ Eigen::Vector3d inverse_observe(const Eigen::Isometry3d& T_map_base,
   return T_map_base * z_base;
 }
 
-InverseJacobians inverse_jacobians(PoseModel model, const Eigen::Isometry3d& T_map_base,
-                                   const Eigen::Vector3d& z_base) {
-  const Eigen::Matrix3d R = T_map_base.linear();
+InverseJacobians inverse_jacobians(PoseModel model, const Eigen::Isometry3d& T_map_base) {
+  // m = p + R z = Exp(phi) (p^ + R^ z^) + J_l(phi) rho_p + Exp(phi) R^ dz, so
+  // rho_m = rho_p + R^ dz to first order.
   InverseJacobians J;
-  J.G_z = R;
-  if (model == PoseModel::kPlanar) {
-    // m = (x, y, 0) + Rz z: dm/dx = e1, dm/dy = e2, dm/dyaw = (dRz/dyaw) z.
-    J.G_pose = Eigen::MatrixXd::Zero(3, 3);
-    J.G_pose(0, 0) = 1.0;
-    J.G_pose(1, 1) = 1.0;
-    J.G_pose.col(2) = yaw_derivative(R) * z_base;
-    return J;
-  }
-  // m = p + dp + R Exp(dtheta) z = m0 + dp - R [z]x dtheta to first order.
-  J.G_pose.resize(3, 6);
-  J.G_pose.leftCols<3>() = Eigen::Matrix3d::Identity();
-  J.G_pose.rightCols<3>() = -R * skew(z_base);
+  J.G_z = T_map_base.linear();
+  J.G_pose = Eigen::MatrixXd::Zero(3, pose_dim(model));
+  J.G_pose.leftCols(translation_dim(model)) = translation_embedding(model);
   return J;
 }
 

@@ -1,7 +1,8 @@
-// Pose models of the EKF: retraction, odometry composition, motion Jacobians and odometry noise
-// (MODEL.md section 7; thesis 5.3). Derivations of the Jacobians are written beside each one.
+// Pose models of the EKF: the invariant retraction, odometry composition, motion Jacobians and
+// odometry noise (MODEL.md section 7; thesis 5.3). Each Jacobian's derivation is beside it.
 #include <cmath>
 
+#include "ekf_error.hpp"
 #include "signature_slam/ekf_models.hpp"
 #include "so3.hpp"
 
@@ -27,28 +28,62 @@ Eigen::Vector3d planar_coordinates(const Eigen::Isometry3d& T) {
   return Eigen::Vector3d(T.translation().x(), T.translation().y(), std::atan2(R(1, 0), R(0, 0)));
 }
 
+Eigen::Index rotation_dim(PoseModel model) {
+  return model == PoseModel::kPlanar ? 1 : 3;
+}
+
 Eigen::Isometry3d retract(PoseModel model, const Eigen::Isometry3d& T,
                           const Eigen::VectorXd& delta) {
-  if (model == PoseModel::kPlanar) {
-    const Eigen::Vector3d c = planar_coordinates(T) + delta.head<3>();
-    return planar_pose(c.x(), c.y(), wrap_angle(c.z()));
-  }
+  const Eigen::Vector3d phi = rotation_part(model, delta);
+  const Eigen::Matrix3d R = so3_exp(phi);
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.translation() = T.translation() + delta.head<3>();
-  out.linear() = normalised(T.linear() * so3_exp(delta.tail<3>()));
-  return out;
+  out.linear() = normalised(R * T.linear());
+  out.translation() = R * T.translation() + so3_left_jacobian(phi) * translation_part(model, delta);
+  if (model == PoseModel::kSixDof) return out;
+  // Exact algebra keeps a planar pose planar; rebuilding it keeps rounding from tilting it.
+  const Eigen::Vector3d c = planar_coordinates(out);
+  return planar_pose(c.x(), c.y(), c.z());
 }
 
 Eigen::VectorXd local(PoseModel model, const Eigen::Isometry3d& A, const Eigen::Isometry3d& B) {
+  const Eigen::Vector3d phi = so3_log(B.linear() * A.linear().transpose());
+  const Eigen::Vector3d rho =
+      so3_left_jacobian_inverse(phi) * (B.translation() - so3_exp(phi) * A.translation());
+  Eigen::VectorXd d(pose_dim(model));
   if (model == PoseModel::kPlanar) {
-    Eigen::Vector3d d = planar_coordinates(B) - planar_coordinates(A);
-    d.z() = wrap_angle(d.z());
-    return d;
+    d << rho.x(), rho.y(), phi.z();
+  } else {
+    d << rho, phi;
   }
-  Eigen::VectorXd d(6);
-  d.head<3>() = B.translation() - A.translation();
-  d.tail<3>() = so3_log(A.linear().transpose() * B.linear());
   return d;
+}
+
+Eigen::Vector3d retract_landmark(PoseModel model, const Eigen::VectorXd& delta_pose,
+                                 const Eigen::Vector3d& m, const Eigen::Vector3d& rho) {
+  const Eigen::Vector3d phi = rotation_part(model, delta_pose);
+  return so3_exp(phi) * m + so3_left_jacobian(phi) * rho;
+}
+
+Eigen::Vector3d local_landmark(PoseModel model, const Eigen::VectorXd& delta_pose,
+                               const Eigen::Vector3d& m, const Eigen::Vector3d& m_true) {
+  const Eigen::Vector3d phi = rotation_part(model, delta_pose);
+  return so3_left_jacobian_inverse(phi) * (m_true - so3_exp(phi) * m);
+}
+
+Eigen::MatrixXd rotation_action(PoseModel model, const Eigen::Vector3d& x) {
+  // Exp(phi) x = x + phi x x = x - [x]x phi to first order.
+  return -skew(x) * rotation_embedding(model);
+}
+
+Eigen::MatrixXd physical_pose_jacobian(PoseModel model, const Eigen::Isometry3d& T) {
+  // p = p^ + rho + rotation_action(p^) phi to first order; the rotation: planar yaw = yaw^ + phi,
+  // 6dof R^ Exp(dtheta) = Exp(phi) R^ gives dtheta = R^T phi.
+  const Eigen::Index t = translation_dim(model);
+  const Eigen::Index p = pose_dim(model);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Identity(p, p);
+  J.topRightCorner(t, p - t) = rotation_action(model, T.translation()).topRows(t);
+  if (model == PoseModel::kSixDof) J.bottomRightCorner<3, 3>() = T.linear().transpose();
+  return J;
 }
 
 Eigen::Isometry3d compose(PoseModel model, const Eigen::Isometry3d& T_map_prev,
@@ -78,31 +113,35 @@ Eigen::Isometry3d perturb_increment(PoseModel model, const Eigen::Isometry3d& u,
   return out;
 }
 
-MotionJacobians motion_jacobians(PoseModel model, const Eigen::Isometry3d& T_map_prev,
-                                 const Eigen::Isometry3d& u) {
-  MotionJacobians J;
-  if (model == PoseModel::kPlanar) {
-    // x' = x + c dx - s dy, y' = y + s dx + c dy, yaw' = yaw + dyaw (c, s of yaw).
-    const double yaw = planar_coordinates(T_map_prev).z();
-    const Eigen::Vector3d d = planar_coordinates(u);
-    const double cs = std::cos(yaw);
-    const double sn = std::sin(yaw);
-    J.F = Eigen::Matrix3d::Identity();
-    J.F(0, 2) = -sn * d.x() - cs * d.y();
-    J.F(1, 2) = cs * d.x() - sn * d.y();
-    J.G = Eigen::Matrix3d::Identity();
-    J.G.topLeftCorner<2, 2>() << cs, -sn, sn, cs;
-    return J;
-  }
-  // p' = p + R Exp(dtheta) (dp_u + w_p) => dp' = dp - R [dp_u]x dtheta + R w_p;
-  // R' = R Exp(dtheta) R_u Exp(w_r) = R R_u Exp(R_u^T dtheta + w_r) to first order.
+Eigen::MatrixXd motion_noise_jacobian(PoseModel model, const Eigen::Isometry3d& T_map_prev,
+                                      const Eigen::Isometry3d& u) {
+  // Nominal R' = R R_u, p' = p + R t_u. The true state with its errors and the noise w:
+  //   R' = Exp(phi) R R_u Exp(w_r) = Exp(phi + R' w_r) R'  =>  phi' = phi + R' w_r,
+  //   p' = Exp(phi) p' + rho_p + R w_p = Exp(phi') p' + rho_p + R w_p + [p']x R' w_r.
+  // Planar: the yaw noise is phi's (R' w_r becomes e_z w_yaw) and w_xy turns with R's 2 x 2 block.
+  const Eigen::Isometry3d T1 = compose(model, T_map_prev, u);
   const Eigen::Matrix3d R = T_map_prev.linear();
-  J.F = Eigen::MatrixXd::Identity(6, 6);
-  J.F.block<3, 3>(0, 3) = -R * skew(u.translation());
-  J.F.block<3, 3>(3, 3) = u.linear().transpose();
-  J.G = Eigen::MatrixXd::Identity(6, 6);
-  J.G.block<3, 3>(0, 0) = R;
-  return J;
+  const Eigen::Index t = translation_dim(model);
+  const Eigen::Index n = noise_dim(model);
+  Eigen::MatrixXd G_phi = Eigen::MatrixXd::Zero(3, n);  // d phi (in 3-D) / dw
+  Eigen::MatrixXd G = Eigen::MatrixXd::Zero(pose_dim(model), n);
+  if (model == PoseModel::kPlanar) {
+    G_phi(2, 2) = 1.0;
+    G.topLeftCorner(2, 2) = R.topLeftCorner<2, 2>();
+    G(2, 2) = 1.0;
+  } else {
+    G_phi.rightCols<3>() = T1.linear();
+    G.topLeftCorner<3, 3>() = R;
+    G.bottomRightCorner<3, 3>() = T1.linear();
+  }
+  G.topRows(t) += (skew(T1.translation()) * G_phi).topRows(t);
+  return G;
+}
+
+Eigen::MatrixXd landmark_noise_jacobian(PoseModel model, const Eigen::Vector3d& m,
+                                        const Eigen::MatrixXd& G_pose) {
+  // m = Exp(phi) m^ + rho = Exp(phi') m^ + rho' with phi' = phi + dphi: rho' = rho + [m^]x dphi.
+  return -rotation_action(model, m) * G_pose.bottomRows(rotation_dim(model));
 }
 
 Eigen::MatrixXd odometry_noise(const EkfConfig& cfg, PoseModel model, const Eigen::Isometry3d& u) {

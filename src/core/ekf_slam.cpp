@@ -33,6 +33,7 @@ EkfSlam::EkfSlam(const EkfConfig& config, const Eigen::Isometry3d& T_base_camera
   require_rigid(T_base_camera, "EkfSlam: T_base_camera");
   model_ = config_.model();
   pose_dim_ = ekf::pose_dim(model_);
+  rotation_row_ = pose_dim_ - ekf::rotation_dim(model_);
   dim_ = pose_dim_;
   const Eigen::Index capacity = pose_dim_ + 3 * std::min<Eigen::Index>(config_.max_active_landmarks,
                                                                        kInitialLandmarkCapacity);
@@ -50,24 +51,31 @@ void EkfSlam::check_stamp(StampNs stamp, const char* what) const {
 void EkfSlam::predict(const Eigen::Isometry3d& T_prev_curr, StampNs stamp) {
   require_rigid(T_prev_curr, "EkfSlam::predict: odometry increment T_prev_curr");
   check_stamp(stamp, "predict");
-  const ekf::MotionJacobians J = ekf::motion_jacobians(model_, T_map_base_, T_prev_curr);
-  const Eigen::MatrixXd Q = ekf::odometry_noise(config_, model_, T_prev_curr);
-  const Eigen::Index p = pose_dim_;
-  const Eigen::MatrixXd Pxx = P_.topLeftCorner(p, p).selfadjointView<Eigen::Lower>();
-  // P_xx' = F P_xx F^T + G Q G^T; P_lx' = P_lx F^T (landmarks do not move).
-  const Eigen::MatrixXd Pxx_new = J.F * Pxx * J.F.transpose() + J.G * Q * J.G.transpose();
-  P_.block(p, 0, dim_ - p, p) = P_.block(p, 0, dim_ - p, p) * J.F.transpose();
-  P_.topLeftCorner(p, p).triangularView<Eigen::Lower>() = Pxx_new;
+  // The invariant error's Jacobian is the identity, so P' = P + G Q G^T with G's pose rows and
+  // each landmark's rows (ekf_models.hpp): a rank-noise_dim update of the lower triangle.
+  const Eigen::MatrixXd G_pose = ekf::motion_noise_jacobian(model_, T_map_base_, T_prev_curr);
+  const Eigen::VectorXd q_std =
+      ekf::odometry_noise(config_, model_, T_prev_curr).diagonal().cwiseSqrt();
+  Eigen::MatrixXd L(dim_, G_pose.cols());
+  L.topRows(pose_dim_) = G_pose;
+  for (std::size_t i = 0; i < positions_.size(); ++i) {
+    L.middleRows(pose_dim_ + 3 * static_cast<Eigen::Index>(i), 3) =
+        ekf::landmark_noise_jacobian(model_, positions_[i], G_pose);
+  }
+  L = L * q_std.asDiagonal();
+  P_.topLeftCorner(dim_, dim_).selfadjointView<Eigen::Lower>().rankUpdate(L);
   T_map_base_ = ekf::compose(model_, T_map_base_, T_prev_curr);
   last_stamp_ = stamp;
   ++counters_.predictions;
 }
 
 Eigen::MatrixXd EkfSlam::pose_covariance() const {
-  return P_.topLeftCorner(pose_dim_, pose_dim_).selfadjointView<Eigen::Lower>();
+  const Eigen::MatrixXd J = ekf::physical_pose_jacobian(model_, T_map_base_);
+  const Eigen::MatrixXd P = P_.topLeftCorner(pose_dim_, pose_dim_).selfadjointView<Eigen::Lower>();
+  return J * P * J.transpose();
 }
 
-Eigen::MatrixXd EkfSlam::covariance() const {
+Eigen::MatrixXd EkfSlam::error_covariance() const {
   return P_.topLeftCorner(dim_, dim_).selfadjointView<Eigen::Lower>();
 }
 
@@ -98,8 +106,18 @@ Eigen::Matrix3d EkfSlam::landmark_covariance(std::uint64_t id) const {
   if (it == slots_.end()) {
     throw std::out_of_range("EkfSlam: landmark " + std::to_string(id) + " is not in the state");
   }
-  const Eigen::Index c = pose_dim_ + 3 * static_cast<Eigen::Index>(it->second);
-  return P_.block<3, 3>(c, c).selfadjointView<Eigen::Lower>();
+  return physical_covariance(it->second);
+}
+
+Eigen::Matrix3d EkfSlam::physical_covariance(std::size_t slot) const {
+  // The physical error of the landmark is dm = rho_m + A phi (A = rotation_action(m)).
+  const Eigen::Index c = pose_dim_ + 3 * static_cast<Eigen::Index>(slot);
+  const Eigen::Index r = pose_dim_ - rotation_row_;
+  const Eigen::MatrixXd cols = sym_cols(c, 3);
+  const Eigen::MatrixXd A = ekf::rotation_action(model_, positions_[slot]);
+  const Eigen::MatrixXd P_phi = sym_cols(rotation_row_, r).middleRows(rotation_row_, r);
+  const Eigen::Matrix3d A_P = A * cols.middleRows(rotation_row_, r);
+  return cols.middleRows(c, 3) + A_P + A_P.transpose() + A * P_phi * A.transpose();
 }
 
 void EkfSlam::reserve(Eigen::Index dim) {

@@ -87,8 +87,7 @@ MeasurementOutcome EkfSlam::update_one(const LandmarkMeasurement& m, StampNs sta
   const std::size_t slot = slots_.at(m.landmark_id);
   const Eigen::Index p = pose_dim_;
   const Eigen::Index c = p + 3 * static_cast<Eigen::Index>(slot);
-  const ekf::ObservationJacobians H =
-      ekf::observation_jacobians(model_, T_map_base_, positions_[slot]);
+  const ekf::ObservationJacobians H = ekf::observation_jacobians(model_, T_map_base_);
   const Eigen::Vector3d nu = prep->z - ekf::observe(T_map_base_, positions_[slot]);
   // M = P H^T and S = H P H^T + R from the two non-zero blocks of H.
   const Eigen::MatrixXd M =
@@ -119,9 +118,11 @@ void EkfSlam::correct(const Eigen::MatrixXd& M, const Eigen::Matrix3d& S, const 
   B << N, K;
   P_.topLeftCorner(dim_, dim_).triangularView<Eigen::Lower>() -= A * B.transpose();
   const Eigen::VectorXd dx = K * nu;
-  T_map_base_ = ekf::retract(model_, T_map_base_, dx.head(pose_dim_));
+  const Eigen::VectorXd d_pose = dx.head(pose_dim_);
+  T_map_base_ = ekf::retract(model_, T_map_base_, d_pose);
   for (std::size_t i = 0; i < positions_.size(); ++i) {
-    positions_[i] += dx.segment<3>(pose_dim_ + 3 * static_cast<Eigen::Index>(i));
+    positions_[i] = ekf::retract_landmark(
+        model_, d_pose, positions_[i], dx.segment<3>(pose_dim_ + 3 * static_cast<Eigen::Index>(i)));
   }
 }
 
@@ -173,11 +174,16 @@ bool EkfSlam::make_room(StampNs stamp, EkfFrameResult& result) {
   return true;
 }
 
-// A landmark uncorrelated with the rest of the state: its own block only.
+// A landmark whose physical error dm is uncorrelated with the state. Its invariant error
+// rho_m = dm - A phi (A = rotation_action(m)) is not: Cov(rho_m, x) = -A Cov(phi, x).
 void EkfSlam::insert_estimate(std::uint64_t id, const Estimate& e, StampNs stamp) {
+  const Eigen::Index r = pose_dim_ - rotation_row_;
+  const Eigen::MatrixXd A = ekf::rotation_action(model_, e.position);
+  const Eigen::MatrixXd phi_cols = sym_cols(rotation_row_, r);
   reserve(dim_ + 3);
-  P_.block(dim_, 0, 3, dim_).setZero();
-  P_.block<3, 3>(dim_, dim_) = e.covariance;
+  P_.block(dim_, 0, 3, dim_) = -A * phi_cols.transpose();
+  P_.block<3, 3>(dim_, dim_) =
+      e.covariance + A * phi_cols.middleRows(rotation_row_, r) * A.transpose();
   dim_ += 3;
   slots_[id] = positions_.size();
   positions_.push_back(e.position);
@@ -187,7 +193,7 @@ void EkfSlam::insert_estimate(std::uint64_t id, const Estimate& e, StampNs stamp
 
 void EkfSlam::insert_prepared(std::uint64_t id, const Prepared& prep, StampNs stamp) {
   const Eigen::Index p = pose_dim_;
-  const ekf::InverseJacobians J = ekf::inverse_jacobians(model_, T_map_base_, prep.z);
+  const ekf::InverseJacobians J = ekf::inverse_jacobians(model_, T_map_base_);
   const Eigen::MatrixXd pose_cols = sym_cols(0, p);
   // P_ll = G_x P_xx G_x^T + G_z R G_z^T; P_l,rest = G_x P_x,rest.
   const Eigen::Matrix3d Pll =
@@ -206,8 +212,7 @@ void EkfSlam::insert_prepared(std::uint64_t id, const Prepared& prep, StampNs st
 void EkfSlam::evict_slot(std::size_t slot, EkfFrameResult& result) {
   const std::size_t last = slot_ids_.size() - 1;
   const std::uint64_t id = slot_ids_[slot];
-  const Eigen::Index c_slot = pose_dim_ + 3 * static_cast<Eigen::Index>(slot);
-  dormant_[id] = {positions_[slot], sym_cols(c_slot, 3).middleRows(c_slot, 3)};
+  dormant_[id] = {positions_[slot], physical_covariance(slot)};
   if (slot != last) {
     // The last landmark moves into the freed slot: its rows and columns, its own block onto the
     // diagonal.

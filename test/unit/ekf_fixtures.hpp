@@ -39,12 +39,12 @@ struct Snapshot {
   std::vector<Eigen::Vector3d> positions;
 
   explicit Snapshot(const EkfSlam& e)
-      : T(e.T_map_base()), P(e.covariance()), ids(e.landmark_ids()) {
+      : T(e.T_map_base()), P(e.error_covariance()), ids(e.landmark_ids()) {
     for (std::uint64_t id : ids) positions.push_back(e.landmark_position(id));
   }
   void expect_same(const EkfSlam& e) const {
     EXPECT_TRUE(e.T_map_base().isApprox(T, 0.0));
-    EXPECT_EQ(e.covariance(), P);
+    EXPECT_EQ(e.error_covariance(), P);
     ASSERT_EQ(e.landmark_ids(), ids);
     for (std::size_t i = 0; i < ids.size(); ++i)
       EXPECT_EQ(e.landmark_position(ids[i]), positions[i]);

@@ -78,7 +78,7 @@ struct SimFrame {
   Eigen::Isometry3d truth;
   Eigen::Isometry3d estimate;
   Eigen::Isometry3d dead_reckoning;
-  Eigen::MatrixXd pose_cov;
+  Eigen::MatrixXd pose_cov;  // invariant error covariance of the pose
   int reobserved_first = 0;  // updates of landmarks first seen in the first 10 frames, after 3/4
 };
 
@@ -139,24 +139,25 @@ inline SimRun run_sim(const SimWorld& w, const EkfConfig& cfg, std::uint64_t see
     frame.truth = T1;
     frame.estimate = ekf.T_map_base();
     frame.dead_reckoning = dr;
-    frame.pose_cov = ekf.pose_covariance();
+    const Eigen::Index p = ekf::pose_dim(w.model);
+    frame.pose_cov = ekf.error_covariance().topLeftCorner(p, p);
     run.frames.push_back(frame);
     if (check_psd_every > 0 && k % check_psd_every == 0) {
-      const Eigen::MatrixXd P = ekf.covariance();
+      const Eigen::MatrixXd P = ekf.error_covariance();
       const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(P).eigenvalues();
       EXPECT_GE(ev.minCoeff(), -1e-9 * ev.maxCoeff()) << "frame " << k;
     }
   }
   if (check_psd_every > 0) {
     const Eigen::VectorXd ev =
-        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(ekf.covariance()).eigenvalues();
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(ekf.error_covariance()).eigenvalues();
     run.min_eigenvalue = ev.minCoeff() / ev.maxCoeff();
   }
   run.counters = ekf.counters();
   return run;
 }
 
-/// Normalised estimation error squared of the pose, in the filter's error-state coordinates.
+/// Normalised estimation error squared of the pose, in the filter's invariant error coordinates.
 inline double pose_nees(PoseModel model, const SimFrame& f) {
   const Eigen::VectorXd e = ekf::local(model, f.estimate, f.truth);
   return e.dot(f.pose_cov.ldlt().solve(e));

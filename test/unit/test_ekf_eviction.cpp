@@ -91,6 +91,39 @@ TEST(EkfSlam, ALandmarkOfAnEarlierSessionRelocalises) {
   EXPECT_TRUE(ekf.has_landmark(9));
 }
 
+// A stored landmark enters physically uncorrelated with the pose. In the filter's invariant
+// coordinates that makes it correlated with the rotation error (rho_m = dm - A phi, A =
+// rotation_action(m)); mapped back to physical coordinates the joint covariance is block-diagonal,
+// with the stored block. A gated first match leaves the landmark in the state as it entered.
+TEST(EkfSlam, AKnownLandmarkEntersUncorrelatedInPhysicalCoordinates) {
+  for (const char* model : {"planar", "6dof"}) {
+    EkfConfig cfg = reentry_config();
+    cfg.pose_model = model;
+    EkfSlam ekf(cfg);
+    ekf.predict(ekf::planar_pose(1.0, 0.2, 0.5), 6 * kSecond);  // some heading uncertainty
+    const Eigen::Matrix3d C = Eigen::Vector3d(1e-4, 2e-4, 3e-4).asDiagonal();
+    const Eigen::Vector3d m(2.0, 0.5, 0.3);
+    ekf.add_known_landmark(9, m, C);
+    const Eigen::Vector3d far = ekf::observe(ekf.T_map_base(), m) + Eigen::Vector3d(5.0, 0, 0);
+    const EkfFrameResult r = ekf.update(7 * kSecond, {precise(9, far)});
+    ASSERT_EQ(r.outcomes.at(0).status, MeasurementStatus::kGated) << model;
+    ASSERT_TRUE(ekf.has_landmark(9));
+    const PoseModel pm = ekf.pose_model();
+    const Eigen::Index p = ekf::pose_dim(pm);
+    const Eigen::Index rot = ekf::rotation_dim(pm);
+    Eigen::MatrixXd to_physical = Eigen::MatrixXd::Identity(p + 3, p + 3);
+    to_physical.topLeftCorner(p, p) = ekf::physical_pose_jacobian(pm, ekf.T_map_base());
+    to_physical.block(p, p - rot, 3, rot) = ekf::rotation_action(pm, m);
+    const Eigen::MatrixXd physical = to_physical * ekf.error_covariance() * to_physical.transpose();
+    EXPECT_LT((physical.bottomRightCorner(3, 3) - C).cwiseAbs().maxCoeff(), 1e-15) << model;
+    EXPECT_LT(physical.topRightCorner(p, 3).cwiseAbs().maxCoeff(), 1e-15) << model;
+    EXPECT_GT(ekf.error_covariance().topRightCorner(p, 3).cwiseAbs().maxCoeff(), 1e-4) << model;
+    EXPECT_TRUE(physical.topLeftCorner(p, p).isApprox(ekf.pose_covariance(), 1e-12)) << model;
+    EXPECT_TRUE(ekf.landmark_covariance(9).isApprox(C, 1e-12)) << model;
+    EXPECT_EQ(ekf.landmark_position(9), m);
+  }
+}
+
 TEST(EkfSlam, BadKnownLandmarksAreRefusedAndLeaveTheStateUnchanged) {
   EkfSlam ekf(reentry_config());
   ekf.add_landmarks(0, {precise(1, {2.0, 0.5, 0.3})});
@@ -136,14 +169,14 @@ TEST(EkfSlam, CapEvictsTheLeastRecentlySeenAndKeepsTheRest) {
   EXPECT_EQ(r.outcomes.at(0).status, MeasurementStatus::kAdded);
   ASSERT_EQ(r.evicted, std::vector<std::uint64_t>{1});
   EXPECT_EQ(ekf.landmark_ids(), (std::vector<std::uint64_t>{4, 2, 3, 5}));
-  const Eigen::MatrixXd P = ekf.covariance();
+  const Eigen::MatrixXd P = ekf.error_covariance();
   for (std::uint64_t a : {2u, 3u, 4u}) {
     for (std::uint64_t b : {2u, 3u, 4u}) {
       EXPECT_EQ(block_of(P, ekf.landmark_ids(), a, b), block_of(before.P, before.ids, a, b));
     }
     EXPECT_EQ(ekf.landmark_position(a), before.positions[a - 1]);
   }
-  EXPECT_EQ(ekf.pose_covariance(), before.P.topLeftCorner(3, 3));
+  EXPECT_EQ(ekf.error_covariance().topLeftCorner(3, 3), before.P.topLeftCorner(3, 3));
   // Every landmark seen at this stamp: no room for another one.
   ekf.update(5 * kSecond, {predicted(ekf, 2), predicted(ekf, 3), predicted(ekf, 4)});
   const EkfFrameResult none =

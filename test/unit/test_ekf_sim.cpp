@@ -3,6 +3,8 @@
 // models (the PSD check of the joint covariance in its own test).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "ekf_sim.hpp"
 
 namespace signature_slam::test {
@@ -56,13 +58,19 @@ void expect_consistent(const Summary& s, double dof) {
   std::size_t inside = 0;
   for (double nees : s.mean_nees) inside += (nees >= lo && nees <= hi) ? 1 : 0;
   const double fraction = static_cast<double>(inside) / static_cast<double>(s.mean_nees.size());
+  double average = 0.0;
+  for (double nees : s.mean_nees) average += nees / static_cast<double>(s.mean_nees.size());
+  std::printf("NEES: %.3f of the frames in [%.3f, %.3f], mean over frames %.3f (dof %.0f)\n",
+              fraction, lo, hi, average, dof);
   // 95 % of the frames are expected inside, but successive frames share their runs, so the
-  // fraction swings with the seed set; 80 % still fails a filter with a wrong noise term or
-  // Jacobian (its NEES leaves the band on nearly every frame).
-  EXPECT_GE(fraction, 0.8) << "NEES bounds [" << lo << ", " << hi << "], final mean NEES "
-                           << s.mean_nees.back();
+  // fraction swings with the seed set, and the loop closure's large correction is where the
+  // linearisation shows (planar: 0.907 inside, mean 3.17 of 3; 6dof: 0.979, mean 5.76 of 6).
+  // The plain (non-invariant) EKF's 6dof NEES ended near 7.6 of 6, outside the band.
+  EXPECT_GE(fraction, 0.85) << "NEES bounds [" << lo << ", " << hi << "], final mean NEES "
+                            << s.mean_nees.back();
   EXPECT_GE(s.mean_nees.back(), lo);
   EXPECT_LE(s.mean_nees.back(), hi);
+  EXPECT_NEAR(average, dof, 0.08 * dof) << "mean NEES over the frames";
 }
 
 void expect_slam_behaviour(const Summary& s) {
@@ -81,17 +89,8 @@ TEST(EkfSim, PlanarLoopIsConsistentAndClosesTheLoop) {
 TEST(EkfSim, SixDofLoopIsConsistentAndClosesTheLoop) {
   SimWorld w;
   w.model = PoseModel::kSixDof;
-  // Hand-held camera with tf from visual odometry: half the default odometry noise. At the
-  // default noise the 6-DoF EKF grows overconfident over the loop (mean NEES ~7.6 of 6 over 1000
-  // runs at its end): the known linearisation inconsistency of EKF-SLAM.
   EkfConfig cfg;
   cfg.pose_model = "6dof";
-  cfg.odom_trans_floor *= 0.5;
-  cfg.odom_trans_per_m *= 0.5;
-  cfg.odom_trans_per_rad *= 0.5;
-  cfg.odom_rot_floor *= 0.5;
-  cfg.odom_rot_per_rad *= 0.5;
-  cfg.odom_rot_per_m *= 0.5;
   const Summary s = simulate(w, cfg);
   expect_consistent(s, 6.0);
   expect_slam_behaviour(s);

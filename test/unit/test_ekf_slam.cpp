@@ -102,12 +102,12 @@ void expect_matches_dense_update(const EkfConfig& cfg) {
   EkfSlam ekf = correlated_filter(cfg);
   const Eigen::Index p = ekf::pose_dim(ekf.pose_model());
   const Eigen::Isometry3d T = ekf.T_map_base();
-  const Eigen::MatrixXd P = ekf.covariance();
+  const Eigen::MatrixXd P = ekf.error_covariance();
   const Eigen::Vector3d m2 = ekf.landmark_position(2);
   const LandmarkMeasurement z =
       base_measurement(2, ekf::observe(T, m2) + Eigen::Vector3d(0.03, -0.02, 0.01));
   const Eigen::Matrix3d R = ekf::measurement_noise(cfg, z.covariance, z.n_points, z.position.z());
-  const ekf::ObservationJacobians J = ekf::observation_jacobians(ekf.pose_model(), T, m2);
+  const ekf::ObservationJacobians J = ekf::observation_jacobians(ekf.pose_model(), T);
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(3, P.rows());
   H.leftCols(p) = J.H_pose;
   H.block(0, p + 3, 3, 3) = J.H_landmark;  // landmark 2 is the second slot
@@ -118,10 +118,11 @@ void expect_matches_dense_update(const EkfConfig& cfg) {
   const Eigen::VectorXd dx = K * (z.position - ekf::observe(T, m2));
 
   ASSERT_EQ(ekf.update(3 * kSecond, {z}).outcomes.at(0).status, MeasurementStatus::kAccepted);
-  EXPECT_LT((ekf.covariance() - P_ref).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((ekf.error_covariance() - P_ref).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_TRUE(ekf::local(ekf.pose_model(), T, ekf.T_map_base()).isApprox(dx.head(p), 1e-9));
+  const Eigen::Vector3d m3 = Snapshot(correlated_filter(cfg)).positions[2];
   EXPECT_TRUE(ekf.landmark_position(3).isApprox(
-      Snapshot(correlated_filter(cfg)).positions[2] + dx.segment<3>(p + 6), 1e-9));
+      ekf::retract_landmark(ekf.pose_model(), dx.head(p), m3, dx.segment<3>(p + 6)), 1e-9));
 }
 
 TEST(EkfSlam, StructuredUpdateMatchesDenseJosephForm) {
@@ -150,7 +151,7 @@ TEST(EkfSlam, CameraAndBaseFrameMeasurementsAgree) {
   for (EkfSlam* e : {&via_camera, &via_base}) e->predict(ekf::planar_pose(0.2, 0.0, 0.1), 1);
   via_camera.add_landmarks(1, {cam});
   via_base.add_landmarks(1, {base});
-  EXPECT_TRUE(via_camera.covariance().isApprox(via_base.covariance(), 1e-12));
+  EXPECT_TRUE(via_camera.error_covariance().isApprox(via_base.error_covariance(), 1e-12));
   EXPECT_TRUE(via_camera.landmark_position(4).isApprox(via_base.landmark_position(4), 1e-12));
   // The depth floor uses the camera depth 2.5 m: sigma = 0.01 + 1.425e-3 * 6.25.
   const double s = 0.01 + 1.425e-3 * 6.25;
@@ -158,10 +159,15 @@ TEST(EkfSlam, CameraAndBaseFrameMeasurementsAgree) {
       T_bc.linear() *
       ((cfg.meas_view_share + 1.0 / 50.0) * cam.covariance + s * s * Eigen::Matrix3d::Identity()) *
       T_bc.linear().transpose();
-  const ekf::InverseJacobians J =
-      ekf::inverse_jacobians(PoseModel::kPlanar, via_base.T_map_base(), base.position);
+  // The landmark's physical covariance, from the physical pose covariance and the plain inverse
+  // model m = (x, y, 0) + Rz(yaw) z: dm/dx = e1, dm/dy = e2, dm/dyaw = dRz/dyaw z.
+  const Eigen::Matrix3d Rz = via_base.T_map_base().linear();
+  Eigen::Matrix3d dRz = Eigen::Matrix3d::Zero();
+  dRz.topLeftCorner<2, 2>() << -Rz(1, 0), -Rz(0, 0), Rz(0, 0), -Rz(1, 0);
+  Eigen::Matrix3d Jx = Eigen::Matrix3d::Identity();
+  Jx.col(2) = dRz * base.position;
   const Eigen::Matrix3d expected =
-      J.G_pose * via_base.pose_covariance() * J.G_pose.transpose() + J.G_z * R * J.G_z.transpose();
+      Jx * via_base.pose_covariance() * Jx.transpose() + Rz * R * Rz.transpose();
   EXPECT_TRUE(via_base.landmark_covariance(4).isApprox(expected, 1e-12));
 }
 
