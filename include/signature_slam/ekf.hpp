@@ -167,6 +167,11 @@ class EkfSlam {
     return slots_.count(id) > 0 || dormant_.count(id) > 0;
   }
 
+  /// The camera's pose on the base for the measurements that follow (a camera on a pan-tilt
+  /// unit, or extrinsics re-calibrated). Throws std::invalid_argument, nothing changed, for a
+  /// non-finite or non-rigid transform.
+  void set_T_base_camera(const Eigen::Isometry3d& T_base_camera);
+
   PoseModel pose_model() const { return model_; }
   const Eigen::Isometry3d& T_map_base() const { return T_map_base_; }
   const Eigen::Isometry3d& T_base_camera() const { return T_base_camera_; }

@@ -99,6 +99,12 @@ class Pipeline {
   /// One frame: `cloud` in the camera frame, `T_odom_base` the odometry pose at its stamp.
   FrameReport process(const RawCloud& cloud, const Eigen::Isometry3d& T_odom_base);
 
+  /// The camera extrinsics for the frames that follow (tf may move the camera on the base).
+  /// Throws std::invalid_argument, nothing changed, for a non-rigid transform.
+  void set_extrinsics(const Eigen::Isometry3d& T_base_camera) {
+    ekf_.set_T_base_camera(T_base_camera);
+  }
+
   const MapStore& map() const { return map_; }
   const EkfSlam& filter() const { return ekf_; }
   const PipelineConfig& config() const { return config_; }

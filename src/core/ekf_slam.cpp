@@ -40,6 +40,11 @@ EkfSlam::EkfSlam(const EkfConfig& config, const Eigen::Isometry3d& T_base_camera
   P_ = Eigen::MatrixXd::Zero(capacity, capacity);
 }
 
+void EkfSlam::set_T_base_camera(const Eigen::Isometry3d& T_base_camera) {
+  require_rigid(T_base_camera, "EkfSlam::set_T_base_camera");
+  T_base_camera_ = T_base_camera;
+}
+
 void EkfSlam::check_stamp(StampNs stamp, const char* what) const {
   if (last_stamp_ && stamp < *last_stamp_) {
     throw std::invalid_argument(std::string("EkfSlam::") + what + ": stamp " +

@@ -44,6 +44,7 @@ std::optional<FrameReport> SlamDriver::process(const RawCloud& cloud, std::size_
   if (!pipeline_) {
     pipeline_ = std::make_unique<Pipeline>(config_, *T_base_camera, std::move(initial_map_));
   }
+  pipeline_->set_extrinsics(*T_base_camera);
   FrameReport report = pipeline_->process(cloud, *T_odom_base);
   trajectory_.push_back({report.stamp_ns, report.T_map_base});
   odometry_.push_back({report.stamp_ns, *T_odom_base});

@@ -209,6 +209,39 @@ TEST(Pipeline, ALoadedMapRelocalisesTheNextSession) {
   std::remove(path.c_str());
 }
 
+// Extrinsics set before the frames replace the constructor's: a pipeline made with the camera
+// 0.3 m too high and then given the true mounting runs exactly as one made with it, and one left
+// with the wrong mounting does not. A non-rigid transform is refused.
+TEST(Pipeline, ExtrinsicsCanChangeBetweenFrames) {
+  const auto sequence = frames(6);
+  Eigen::Isometry3d wrong = mounting();
+  wrong.translation().z() += 0.3;
+  Pipeline right(config(), mounting());
+  Pipeline corrected(config(), wrong);
+  Pipeline stale(config(), wrong);
+  double stale_gap = 0.0;
+  for (const SimulatedFrame& f : sequence) {
+    corrected.set_extrinsics(mounting());
+    const FrameReport a = right.process(f.cloud, f.T_odom_base);
+    const FrameReport b = corrected.process(f.cloud, f.T_odom_base);
+    stale.process(f.cloud, f.T_odom_base);
+    EXPECT_TRUE(a.T_map_base.isApprox(b.T_map_base, 0.0));
+    EXPECT_EQ(a.decisions.size(), b.decisions.size());
+  }
+  const auto la = right.map().all();
+  const auto lb = corrected.map().all();
+  const auto ls = stale.map().all();
+  ASSERT_EQ(la.size(), lb.size());
+  ASSERT_GT(la.size(), 0u);
+  for (std::size_t i = 0; i < la.size(); ++i) EXPECT_EQ(la[i].mean, lb[i].mean);
+  for (std::size_t i = 0; i < std::min(la.size(), ls.size()); ++i)
+    stale_gap = std::max(stale_gap, static_cast<double>((la[i].mean - ls[i].mean).norm()));
+  EXPECT_GT(stale_gap, 0.2) << "the wrong mounting should put the landmarks 0.3 m too high";
+  Eigen::Isometry3d skewed = mounting();
+  skewed.linear()(0, 1) += 0.5;
+  EXPECT_THROW(corrected.set_extrinsics(skewed), std::invalid_argument);
+}
+
 TEST(Pipeline, FramesWithoutPointsAndWithoutOdometry) {
   PipelineConfig c = config();
   c.pipeline.use_odometry = false;
