@@ -19,11 +19,11 @@ sampler:
   ess_fraction: 0.5    # fraction of L; resample when ESS < ess_fraction * L
   threads: 2           # threads over particles; output does not depend on it
 decision:
-  search_radius: 0.6           # m, gate: landmarks whose mean is farther from the cluster mean are never candidates
+  search_radius: 0.8           # m, gate: landmarks whose mean is farther from the cluster mean are never candidates
   use_gaussian_kl: true        # switch, gate on KL(N_o || N_l)
-  max_gaussian_kl: 5.0         # nats, threshold on KL(N_o || N_l)
+  max_gaussian_kl: 20.0        # nats, threshold on KL(N_o || N_l)
   use_gaussian_w2: true        # switch, gate on the 2-Wasserstein distance
-  max_gaussian_w2: 0.25        # m, threshold on W2(N_o, N_l)
+  max_gaussian_w2: 0.5         # m, threshold on W2(N_o, N_l)
   use_exponential_kl: true     # switch, gate on KL(Exp_o || Exp_l)
   max_exponential_kl: 1.5      # nats, threshold on KL(Exp_o || Exp_l)
   use_exponential_h2: true     # switch, gate on the squared Hellinger distance of the angles
@@ -81,7 +81,7 @@ features:
   outlier_mean_k: 20        # points, neighbours of the mean-distance statistic
   outlier_stddev: 1.0       # standard deviations, mean-distance rejection threshold
   plane_removal: true       # switch, remove dominant planes (floor, walls, table) with RANSAC
-  plane_count: 1            # planes, at most this many removed, largest first
+  plane_count: 3            # planes, at most this many removed, largest first
   plane_distance: 0.02      # m, RANSAC inlier distance to the plane
   plane_iterations: 200     # iterations, RANSAC per plane
   plane_min_points: 500     # points, a smaller plane is kept and stops the removal

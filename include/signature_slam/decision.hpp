@@ -11,7 +11,10 @@
 //  3. Matching: passing pairs are taken in increasing score (ties: cluster index, then landmark
 //     id); a pair is accepted when neither its cluster nor its landmark is taken. So each cluster
 //     gets its best-scoring available candidate and a landmark matches at most one cluster per
-//     frame. A cluster without an accepted pair becomes a new landmark (ids in cluster order).
+//     frame. A cluster whose passing candidates were all taken by other clusters of the frame is
+//     *absorbed* by its best one: a second piece of an object already matched (the sampler split
+//     it), so it neither changes the landmark nor becomes a new one. A cluster without a passing
+//     pair becomes a new landmark (ids in cluster order).
 //  4. Update of a matched landmark (a decayed merge of sufficient statistics): the landmark counts
 //     as w_l = merge_decay * weight points with its moments, the cluster as n_points points with
 //     its own; with a = w_l / W, b = n_points / W, W = w_l + n_points:
@@ -37,13 +40,14 @@ struct DecisionConfig {
 
   // Gating: a landmark farther than this from the cluster mean is never a candidate.
   // Wide enough for the drift of a partly seen object's mean between views plus the pose error
-  // before a loop closes (measured on the simulated room, BENCHMARKS.md).
-  double search_radius = 0.6;  // m, 20 voxels of the default 3 cm grid
+  // before a loop closes: on the simulated room both reach 0.3-0.5 m at the first revisit
+  // (BENCHMARKS.md), and a tighter gate makes a duplicate instead of closing the loop.
+  double search_radius = 0.8;  // m, about 27 voxels of the default 3 cm grid
   // Per-divergence thresholds and their switches (a candidate must pass every enabled one).
   bool use_gaussian_kl = true;      // switch
-  double max_gaussian_kl = 5.0;     // nats, KL(N_o || N_l)
+  double max_gaussian_kl = 20.0;    // nats, KL(N_o || N_l); a whole object against a half view
   bool use_gaussian_w2 = true;      // switch
-  double max_gaussian_w2 = 0.25;    // m, W2(N_o, N_l); a half-seen 0.7 m object is about 0.2
+  double max_gaussian_w2 = 0.5;     // m, W2(N_o, N_l); pose error plus a half-seen object's drift
   bool use_exponential_kl = true;   // switch
   double max_exponential_kl = 1.5;  // nats; lambda ratio about 3.9 at the limit
   bool use_exponential_h2 = true;   // switch
@@ -96,6 +100,9 @@ struct ClusterDecision {
   double score = 0.0;  // dimensionless, combined score (see above)
   std::uint64_t compared_id = 0;
   std::size_t candidates = 0;  // landmarks within the search radius
+  // true: passed only against landmarks other clusters of the frame took; `landmark_id` is the
+  // best of them, left unchanged, and the cluster is no measurement for the filter.
+  bool absorbed = false;
 };
 
 class DecisionLayer {

@@ -72,7 +72,7 @@ struct FeaturesConfig {
   int outlier_mean_k = 20;       // points, neighbours of the mean-distance statistic
   double outlier_stddev = 1.0;   // standard deviations, mean-distance rejection threshold
   bool plane_removal = true;     // switch, remove dominant planes with RANSAC
-  int plane_count = 1;           // planes, at most this many removed, largest first (floor, table)
+  int plane_count = 3;           // planes, at most this many removed, largest first (floor, walls)
   double plane_distance = 0.02;  // m, RANSAC inlier distance to the plane
   int plane_iterations = 200;    // iterations, RANSAC per plane
   int plane_min_points = 500;    // points, a smaller plane is kept (and stops the removal)

@@ -82,7 +82,7 @@ struct FrameReport {
   std::vector<ClusterSummary> clusters;      // every cluster of the frame
   std::vector<std::size_t> mapped;           // indices of clusters sent to the map
   std::vector<ClusterDecision> decisions;    // one per `mapped` cluster
-  std::vector<MeasurementOutcome> outcomes;  // EKF outcome, one per decision
+  std::vector<MeasurementOutcome> outcomes;  // EKF outcome, one per decision (absorbed: kDuplicate)
   SamplerDiagnostics sampler;                // ESS, resampling, clusters alive
   Eigen::Isometry3d T_map_base = Eigen::Isometry3d::Identity();  // after the update
   FrameTimings ms;

@@ -124,10 +124,12 @@ std::vector<ClusterDecision> DecisionLayer::process(const std::vector<ClusterSum
   });
   std::vector<bool> cluster_taken(clusters.size(), false);
   std::vector<std::uint64_t> landmarks_taken;
+  std::vector<const Pair*> absorbing(clusters.size(), nullptr);  // best pair to a taken landmark
   for (const Pair& p : pairs) {
     const Landmark& lm = candidates[p.cluster][p.candidate];
-    if (cluster_taken[p.cluster] ||
-        std::find(landmarks_taken.begin(), landmarks_taken.end(), lm.id) != landmarks_taken.end()) {
+    if (cluster_taken[p.cluster]) continue;
+    if (std::find(landmarks_taken.begin(), landmarks_taken.end(), lm.id) != landmarks_taken.end()) {
+      if (absorbing[p.cluster] == nullptr) absorbing[p.cluster] = &p;
       continue;
     }
     cluster_taken[p.cluster] = true;
@@ -137,6 +139,11 @@ std::vector<ClusterDecision> DecisionLayer::process(const std::vector<ClusterSum
   }
   for (std::size_t i = 0; i < clusters.size(); ++i) {
     if (cluster_taken[i]) continue;
+    if (const Pair* p = absorbing[i]) {
+      const std::uint64_t id = candidates[i][p->candidate].id;
+      out[i] = {id, false, p->divergences, p->score, id, candidates[i].size(), true};
+      continue;
+    }
     out[i].is_new = true;
     out[i].landmark_id = map_.add(landmark_from_cluster(clusters[i], stamp));
   }

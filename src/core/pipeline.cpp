@@ -145,11 +145,17 @@ void Pipeline::correct(FrameReport& report, const std::vector<ClusterSummary>& m
                        const Eigen::Isometry3d& T_map_camera) {
   // A matched landmark is an update: one the filter does not know yet (of an earlier session)
   // first enters it at its stored mean. A new landmark enters through the inverse model.
+  // An absorbed cluster (a second piece of a matched landmark) is no measurement.
   std::vector<LandmarkMeasurement> batch[2];
   std::vector<std::size_t> index[2];
   const double s = config_.pipeline.map_landmark_std;
+  report.outcomes.assign(report.decisions.size(), {});
   for (std::size_t i = 0; i < report.decisions.size(); ++i) {
     const ClusterDecision& decision = report.decisions[i];
+    if (decision.absorbed) {
+      report.outcomes[i] = {decision.landmark_id, MeasurementStatus::kDuplicate, 0.0};
+      continue;
+    }
     if (!decision.is_new && !ekf_.knows_landmark(decision.landmark_id)) {
       ekf_.add_known_landmark(decision.landmark_id,
                               map_.get(decision.landmark_id).mean.cast<double>(),
@@ -161,7 +167,6 @@ void Pipeline::correct(FrameReport& report, const std::vector<ClusterSummary>& m
   }
   const EkfFrameResult results[2] = {ekf_.update(report.stamp_ns, batch[0]),
                                      ekf_.add_landmarks(report.stamp_ns, batch[1])};
-  report.outcomes.resize(report.decisions.size());
   for (int add = 0; add < 2; ++add) {
     for (std::size_t k = 0; k < index[add].size(); ++k) {
       report.outcomes[index[add][k]] = results[add].outcomes[k];

@@ -60,20 +60,21 @@ TEST(Decision, SamePlaceDifferentColourBecomesNewLandmark) {
 
 TEST(Decision, ObjectMovedBeyondTheGateBecomesNewLandmark) {
   // Figure 14, pictures 3-4: the same folder moved. Within the gate and the W2 threshold it is
-  // the same landmark; 0.8 m away (gate 0.6 m) no landmark is even a candidate.
+  // the same landmark; 1 m away (gate 0.8 m) no landmark is even a candidate.
   MapStore map;
   DecisionLayer layer(DecisionConfig{}, map);
   const std::uint64_t id = layer.process({cluster(kPlace, kYellow)}, 1)[0].landmark_id;
-  // Moved 0.3 m: inside the gate, but W2 = 0.3 m (same shape) exceeds max_gaussian_w2 = 0.25 m
-  // (and KL = 1/2 0.3^2 / 0.05^2 = 18 nats exceeds max_gaussian_kl = 5).
-  const auto shifted = layer.process({cluster(kPlace + Eigen::Vector3d(0, 0, -0.3), kYellow)}, 2);
+  // Moved 0.6 m: inside the gate, but W2 = 0.6 m (same shape) exceeds max_gaussian_w2 = 0.5 m
+  // (and KL = 1/2 0.6^2 / 0.05^2 = 72 nats exceeds max_gaussian_kl = 20).
+  const auto shifted = layer.process({cluster(kPlace + Eigen::Vector3d(0, 0, -0.6), kYellow)}, 2);
   EXPECT_TRUE(shifted[0].is_new);
   EXPECT_EQ(shifted[0].candidates, 1u);
-  EXPECT_NEAR(shifted[0].divergences.gaussian_w2, 0.3, 1e-6);
+  EXPECT_NEAR(shifted[0].divergences.gaussian_w2, 0.6, 1e-6);
+  EXPECT_NEAR(shifted[0].divergences.gaussian_kl, 72.0, 1e-3);
   const auto near = layer.process({cluster(kPlace + Eigen::Vector3d(0, 0.02, 0), kYellow)}, 3);
   EXPECT_EQ(near[0].landmark_id, id);
-  EXPECT_EQ(near[0].candidates, 2u);  // the shifted landmark is 0.301 m away, inside the gate
-  const auto moved = layer.process({cluster(kPlace + Eigen::Vector3d(0.8, 0, 0), kYellow)}, 4);
+  EXPECT_EQ(near[0].candidates, 2u);  // the shifted landmark is 0.6003 m away, inside the gate
+  const auto moved = layer.process({cluster(kPlace + Eigen::Vector3d(1.0, 0, 0), kYellow)}, 4);
   EXPECT_TRUE(moved[0].is_new);
   EXPECT_EQ(moved[0].candidates, 0u);
   EXPECT_EQ(moved[0].compared_id, 0u);
@@ -84,15 +85,37 @@ TEST(Decision, ALandmarkMatchesAtMostOneClusterPerFrame) {
   DecisionLayer layer(DecisionConfig{}, map);
   const std::uint64_t id = layer.process({cluster(kPlace, kYellow)}, 1)[0].landmark_id;
   // Two clusters both within every threshold of the landmark; the one 1 cm away scores lower
-  // than the one 3 cm away and takes it although it comes second; the other becomes new.
+  // than the one 3 cm away and takes it although it comes second. The other, a second piece of
+  // the same landmark, is absorbed: no new landmark, and the landmark merges only the first.
   const ClusterSummary far = cluster(kPlace + Eigen::Vector3d(0.03, 0, 0), kYellow);
   const ClusterSummary close = cluster(kPlace + Eigen::Vector3d(0.01, 0, 0), kYellow);
   const auto result = layer.process({far, close}, 2);
-  EXPECT_TRUE(result[0].is_new);
   EXPECT_FALSE(result[1].is_new);
+  EXPECT_FALSE(result[1].absorbed);
   EXPECT_EQ(result[1].landmark_id, id);
-  EXPECT_LT(result[1].score, result[0].score);  // the rejected pair's score is reported
-  EXPECT_EQ(result[0].compared_id, id);
+  EXPECT_FALSE(result[0].is_new);
+  EXPECT_TRUE(result[0].absorbed);
+  EXPECT_EQ(result[0].landmark_id, id);
+  EXPECT_LT(result[1].score, result[0].score);
+  EXPECT_EQ(map.size(), 1u);
+  EXPECT_EQ(map.get(id).observations, 2u);
+  const Landmark merged = merge_observation(landmark_from_cluster(cluster(kPlace, kYellow), 1),
+                                            close, 2, DecisionConfig{}.merge_decay);
+  EXPECT_TRUE(map.get(id).mean.isApprox(merged.mean, 1e-6f));
+}
+
+// A cluster that passes against no landmark is new, even when another cluster took the landmark
+// it was compared with.
+TEST(Decision, AClusterFailingEveryThresholdIsNewNotAbsorbed) {
+  MapStore map;
+  DecisionLayer layer(DecisionConfig{}, map);
+  const std::uint64_t id = layer.process({cluster(kPlace, kYellow)}, 1)[0].landmark_id;
+  const auto result = layer.process({cluster(kPlace, kYellow), cluster(kPlace, kBlue)}, 2);
+  EXPECT_EQ(result[0].landmark_id, id);
+  EXPECT_TRUE(result[1].is_new);
+  EXPECT_FALSE(result[1].absorbed);
+  EXPECT_EQ(result[1].compared_id, id);
+  EXPECT_EQ(map.size(), 2u);
 }
 
 TEST(Decision, BestScoringCandidateWins) {
