@@ -17,8 +17,7 @@ from geometry_msgs.msg import PoseWithCovarianceStamped
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import Marker, MarkerArray
 
-PKG = "signature_slam"
-CLOUD_TOPIC = "/camera/depth_registered/points"
+from rostest_helpers import CLOUD_TOPIC, PKG, BagFeeder, run, wait_for
 
 
 def data_dir():
@@ -28,11 +27,6 @@ def data_dir():
         return os.environ["SIGNATURE_SLAM_DATA"]
     repo = os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
     return os.path.join(os.path.dirname(repo), "shared", "data")
-
-
-def run(*args, timeout=600):
-    return subprocess.run(["rosrun", PKG] + list(args), capture_output=True, text=True,
-                          timeout=timeout)
 
 
 class SlamNodeTest(unittest.TestCase):
@@ -49,40 +43,16 @@ class SlamNodeTest(unittest.TestCase):
         rospy.Subscriber("/slam_node/landmarks", MarkerArray, cls.markers.append)
         rospy.Subscriber("/tf", TFMessage, lambda m: cls.map_odom.extend(
             t for t in m.transforms if t.header.frame_id == "map" and t.child_frame_id == "odom"))
-        cls.cloud_pub = rospy.Publisher(CLOUD_TOPIC, PointCloud2, queue_size=10)
-        cls.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=10)
-        cls.static_pub = rospy.Publisher("/tf_static", TFMessage, queue_size=10, latch=True)
+        cls.feeder = BagFeeder(cls.poses)
         rospy.wait_for_service("/slam_node/reset", timeout=60)
         # A map left by an earlier run was loaded at start: start from an empty one.
         assert rospy.ServiceProxy("/slam_node/reset", Trigger)().success
         rospy.sleep(1.0)
 
-    def wait_for(self, condition, seconds):
-        deadline = rospy.Time.now() + rospy.Duration(seconds)
-        while not condition() and rospy.Time.now() < deadline and not rospy.is_shutdown():
-            rospy.sleep(0.1)
-        return condition()
-
-    def publish_bag_frame_by_frame(self):
-        """Each cloud after its transforms, the next only when the node has published the pose
-        of this one: no frame is dropped, so the node sees exactly what process_bag reads."""
-        with rosbag.Bag(self.bag) as bag:
-            for topic, msg, _ in bag.read_messages():
-                if topic == "/tf_static":
-                    self.static_pub.publish(msg)
-                elif topic == "/tf":
-                    self.tf_pub.publish(msg)
-                else:
-                    count = len(self.poses)
-                    rospy.sleep(0.3)
-                    self.cloud_pub.publish(msg)
-                    self.assertTrue(self.wait_for(lambda: len(self.poses) > count, 300),
-                                    "no pose published for the cloud at %s" % msg.header.stamp)
-
     def test_1_kinect_bag_gives_landmarks_and_map_to_odom(self):
-        self.publish_bag_frame_by_frame()
+        self.feeder.feed(self.bag)
         self.assertEqual(len(self.poses), 3)
-        self.assertTrue(self.wait_for(lambda: self.markers, 10))
+        self.assertTrue(wait_for(lambda: self.markers, 10))
         spheres = [m for m in self.markers[-1].markers if m.type == Marker.SPHERE]
         self.assertGreater(len(spheres), 0, "no landmark ellipsoid published")
         self.assertGreater(len(self.map_odom), 0, "no map -> odom transform on /tf")
@@ -113,7 +83,7 @@ class SlamNodeTest(unittest.TestCase):
                              point_step=4, row_step=4, data=bytes(4))
         count = len(self.poses)
         for msg in (short, no_xyz):
-            self.cloud_pub.publish(msg)
+            self.feeder.cloud_pub.publish(msg)
             rospy.sleep(1.0)
         self.assertEqual(len(self.poses), count, "a malformed cloud produced a pose")
         self.assertTrue(subprocess.run(["rosnode", "ping", "-c", "1", "/slam_node"],
