@@ -1,5 +1,7 @@
-// EKF-SLAM cost: one measurement update and one frame (prediction + 10 updates) against the
-// number of landmarks in the state. Target: <= 2 ms per measurement at 500 landmarks.
+// EKF-SLAM cost: one prediction, one measurement update and one frame (prediction + 10 updates)
+// against the number of landmarks in the state. Target: <= 2 ms per measurement at 500
+// landmarks. The invariant error makes the prediction O(n^2) too: its rotation noise reaches
+// every landmark.
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -52,6 +54,15 @@ void BM_EkfUpdate(benchmark::State& state) {
   state.counters["state_dim"] = static_cast<double>(ekf.state_dimension());
 }
 BENCHMARK(BM_EkfUpdate)->Arg(100)->Arg(500)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+void BM_EkfPredict(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  EkfSlam ekf = filled_filter(n);
+  StampNs stamp = n;
+  for (auto _ : state) ekf.predict(ekf::planar_pose(0.01, 0.0, 0.002), ++stamp);
+  state.counters["state_dim"] = static_cast<double>(ekf.state_dimension());
+}
+BENCHMARK(BM_EkfPredict)->Arg(100)->Arg(500)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 void BM_EkfFrame(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
