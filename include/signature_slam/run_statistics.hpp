@@ -24,6 +24,7 @@ struct FrameStats {
   std::size_t mapped = 0;            // clusters sent to the decision layer
   std::size_t new_landmarks = 0;     // decisions that made a landmark
   std::size_t matched = 0;           // decisions that matched a stored landmark
+  std::size_t absorbed = 0;          // decisions absorbed by a landmark another cluster matched
   std::size_t gated = 0;             // matches the EKF's gate rejected
   std::size_t landmarks = 0;         // landmarks in the map after the frame
   std::size_t raw_bytes = 0;         // bytes of the cloud message

@@ -116,7 +116,8 @@ void write_stats(const std::string& path, const RunStatistics& stats) {
     for (const auto& [stage, value] : f.ms) ms.add(stage, value);
     row.add("stamp", static_cast<double>(f.stamp_ns) * 1e-9).add("input_points", f.input_points);
     row.add("output_points", f.output_points).add("clusters", f.clusters).add("mapped", f.mapped);
-    row.add("new_landmarks", f.new_landmarks).add("matched", f.matched).add("gated", f.gated);
+    row.add("new_landmarks", f.new_landmarks).add("matched", f.matched);
+    row.add("absorbed", f.absorbed).add("gated", f.gated);
     row.add("landmarks", f.landmarks).add("raw_bytes", f.raw_bytes).add("ms", ms);
     out << "  " << row.str() << (i + 1 < stats.frames().size() ? ",\n" : "\n");
   }

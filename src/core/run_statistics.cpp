@@ -23,7 +23,8 @@ FrameStats frame_stats(const FrameReport& report, std::size_t landmarks, std::si
   s.output_points = report.features.counts.output_points;
   s.clusters = report.clusters.size();
   s.mapped = report.mapped.size();
-  for (const ClusterDecision& d : report.decisions) (d.is_new ? s.new_landmarks : s.matched)++;
+  for (const ClusterDecision& d : report.decisions)
+    (d.is_new ? s.new_landmarks : d.absorbed ? s.absorbed : s.matched)++;
   for (const MeasurementOutcome& o : report.outcomes)
     if (o.status == MeasurementStatus::kGated) ++s.gated;
   s.landmarks = landmarks;

@@ -148,10 +148,11 @@ void SlamNode::work() {
     publish(*report);
     const FrameStats& stats = driver_.statistics().frames().back();
     ROS_INFO_THROTTLE(2.0,
-                      "slam_node: frame %zu: %zu points, %zu clusters, %zu new, %zu matched; %zu "
-                      "landmarks, %zu dropped",
+                      "slam_node: frame %zu: %zu points, %zu clusters, %zu new, %zu matched, %zu "
+                      "absorbed; %zu landmarks, %zu dropped",
                       driver_.statistics().frames().size(), stats.output_points, stats.clusters,
-                      stats.new_landmarks, stats.matched, stats.landmarks, dropped_);
+                      stats.new_landmarks, stats.matched, stats.absorbed, stats.landmarks,
+                      dropped_);
   }
 }
 

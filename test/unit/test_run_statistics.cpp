@@ -1,6 +1,7 @@
 // Quantiles and run summaries against values worked by hand.
 #include <gtest/gtest.h>
 
+#include "signature_slam/pipeline.hpp"
 #include "signature_slam/run_statistics.hpp"
 
 namespace signature_slam {
@@ -36,6 +37,27 @@ TEST(RunStatistics, MeansAndStages) {
   ASSERT_EQ(stages.count("total"), 1u);
   EXPECT_DOUBLE_EQ(stages.at("total").median, 20.0);
   EXPECT_DOUBLE_EQ(stages.at("total").p95, 29.0);  // position 1.9: 20 + 0.9 * 10
+}
+
+// A frame's decisions counted by kind (new, matched, absorbed) and its gated outcomes.
+TEST(RunStatistics, FrameStatsCountDecisionsByKind) {
+  FrameReport report;
+  report.decisions.resize(5);
+  report.decisions[0].is_new = true;
+  report.decisions[2].absorbed = true;
+  report.decisions[3].absorbed = true;
+  report.outcomes.resize(5);
+  report.outcomes[1].status = MeasurementStatus::kGated;
+  report.outcomes[4].status = MeasurementStatus::kAccepted;
+  report.clusters.resize(7);
+  const FrameStats s = frame_stats(report, 12, 3000);
+  EXPECT_EQ(s.new_landmarks, 1u);
+  EXPECT_EQ(s.matched, 2u);
+  EXPECT_EQ(s.absorbed, 2u);
+  EXPECT_EQ(s.gated, 1u);
+  EXPECT_EQ(s.clusters, 7u);
+  EXPECT_EQ(s.landmarks, 12u);
+  EXPECT_EQ(s.raw_bytes, 3000u);
 }
 
 }  // namespace
