@@ -8,10 +8,11 @@
 // landmark_covariance() give it in physical coordinates.
 //
 // Bounded cost: at most `max_active_landmarks` landmarks are in the state; a landmark unseen for
-// `eviction_age_s` leaves it, keeping its last estimate and marginal covariance, and re-enters
-// with them, under the same id, when it is observed again: the measurement then corrects the pose
-// (a loop closed after a long absence). A landmark of an earlier session enters the same way from
-// the estimate given to add_known_landmark. Per-frame cost depends on the active landmarks only.
+// `eviction_age_s` leaves it, keeping its last estimate and physical marginal covariance, and
+// re-enters with them, under the same id and physically uncorrelated with the state, when it is
+// observed again: the measurement then corrects the pose (a loop closed after a long absence). A
+// landmark of an earlier session enters the same way from the estimate given to
+// add_known_landmark. Per-frame cost depends on the active landmarks only.
 #pragma once
 
 #include <Eigen/Core>
@@ -146,9 +147,9 @@ class EkfSlam {
 
   /// Sequential EKF updates (Joseph form) with the matched landmarks of one frame. A dormant id
   /// (evicted, or given to add_known_landmark) re-enters the state with its stored estimate,
-  /// uncorrelated with the rest, and is then updated (kReinserted, or kGated leaving it in the
-  /// state); an id never seen is rejected. Landmarks unseen for
-  /// ekf/eviction_age_s leave the state afterwards. Throws std::invalid_argument, state
+  /// physically uncorrelated with the rest, and is then updated (kReinserted, or kGated leaving
+  /// it in the state); an id never seen is rejected. Landmarks unseen for ekf/eviction_age_s
+  /// leave the state afterwards. Throws std::invalid_argument, state
   /// unchanged, for a stamp before the last one.
   EkfFrameResult update(StampNs stamp, const std::vector<LandmarkMeasurement>& matched);
 
