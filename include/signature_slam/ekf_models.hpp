@@ -39,6 +39,17 @@ Eigen::Isometry3d retract(PoseModel model, const Eigen::Isometry3d& T,
 /// The inverse of retract: the delta with retract(model, A, delta) == B, i.e. Log(B A^-1).
 Eigen::VectorXd local(PoseModel model, const Eigen::Isometry3d& A, const Eigen::Isometry3d& B);
 
+/// The landmark part of the retraction by the pose error `delta_pose`, computed once for every
+/// landmark: apply(m, rho) = Exp(phi) m + J_l(phi) rho.
+struct LandmarkRetraction {
+  Eigen::Matrix3d R;    // Exp(phi)
+  Eigen::Matrix3d J_l;  // J_l(phi)
+  Eigen::Vector3d apply(const Eigen::Vector3d& m, const Eigen::Vector3d& rho) const {
+    return R * m + J_l * rho;
+  }
+};
+LandmarkRetraction landmark_retraction(PoseModel model, const Eigen::VectorXd& delta_pose);
+
 /// A landmark moved by the pose error `delta_pose` and its own error `rho`:
 /// Exp(phi) m + J_l(phi) rho.
 Eigen::Vector3d retract_landmark(PoseModel model, const Eigen::VectorXd& delta_pose,
@@ -69,10 +80,13 @@ Eigen::Isometry3d perturb_increment(PoseModel model, const Eigen::Isometry3d& u,
 /// identity, for the pose and for every landmark.
 Eigen::MatrixXd motion_noise_jacobian(PoseModel model, const Eigen::Isometry3d& T_map_prev,
                                       const Eigen::Isometry3d& u);
-/// A landmark's rows of G (3 x noise_dim), from the pose rows: the rotation noise turns the
-/// frame in which its error is expressed, -rotation_action(m) G_phi.
-Eigen::MatrixXd landmark_noise_jacobian(PoseModel model, const Eigen::Vector3d& m,
-                                        const Eigen::MatrixXd& G_pose);
+/// d(phi in 3-D) / dw (3 x noise_dim) from G's pose rows: E_phi G_phi, the same for every
+/// landmark of a prediction.
+Eigen::Matrix3Xd rotation_noise_jacobian(PoseModel model, const Eigen::MatrixXd& G_pose);
+/// A landmark's rows of G (3 x noise_dim): the rotation noise turns the frame in which its error
+/// is expressed, [m]x G_rotation (= -rotation_action(m) G_phi).
+Eigen::Matrix3Xd landmark_noise_jacobian(const Eigen::Vector3d& m,
+                                         const Eigen::Matrix3Xd& G_rotation);
 
 /// Covariance of the noise w of the increment u: diagonal, translation std
 /// floor + per_m d + per_rad |a| and rotation std floor + per_rad |a| + per_m d, with d the

@@ -58,10 +58,14 @@ Eigen::VectorXd local(PoseModel model, const Eigen::Isometry3d& A, const Eigen::
   return d;
 }
 
+LandmarkRetraction landmark_retraction(PoseModel model, const Eigen::VectorXd& delta_pose) {
+  const Eigen::Vector3d phi = rotation_part(model, delta_pose);
+  return {so3_exp(phi), so3_left_jacobian(phi)};
+}
+
 Eigen::Vector3d retract_landmark(PoseModel model, const Eigen::VectorXd& delta_pose,
                                  const Eigen::Vector3d& m, const Eigen::Vector3d& rho) {
-  const Eigen::Vector3d phi = rotation_part(model, delta_pose);
-  return so3_exp(phi) * m + so3_left_jacobian(phi) * rho;
+  return landmark_retraction(model, delta_pose).apply(m, rho);
 }
 
 Eigen::Vector3d local_landmark(PoseModel model, const Eigen::VectorXd& delta_pose,
@@ -138,10 +142,14 @@ Eigen::MatrixXd motion_noise_jacobian(PoseModel model, const Eigen::Isometry3d& 
   return G;
 }
 
-Eigen::MatrixXd landmark_noise_jacobian(PoseModel model, const Eigen::Vector3d& m,
-                                        const Eigen::MatrixXd& G_pose) {
+Eigen::Matrix3Xd rotation_noise_jacobian(PoseModel model, const Eigen::MatrixXd& G_pose) {
+  return rotation_embedding(model) * G_pose.bottomRows(rotation_dim(model));
+}
+
+Eigen::Matrix3Xd landmark_noise_jacobian(const Eigen::Vector3d& m,
+                                         const Eigen::Matrix3Xd& G_rotation) {
   // m = Exp(phi) m^ + rho = Exp(phi') m^ + rho' with phi' = phi + dphi: rho' = rho + [m^]x dphi.
-  return -rotation_action(model, m) * G_pose.bottomRows(rotation_dim(model));
+  return skew(m) * G_rotation;
 }
 
 Eigen::MatrixXd odometry_noise(const EkfConfig& cfg, PoseModel model, const Eigen::Isometry3d& u) {

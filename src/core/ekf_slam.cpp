@@ -61,11 +61,12 @@ void EkfSlam::predict(const Eigen::Isometry3d& T_prev_curr, StampNs stamp) {
   const Eigen::MatrixXd G_pose = ekf::motion_noise_jacobian(model_, T_map_base_, T_prev_curr);
   const Eigen::VectorXd q_std =
       ekf::odometry_noise(config_, model_, T_prev_curr).diagonal().cwiseSqrt();
+  const Eigen::Matrix3Xd G_rotation = ekf::rotation_noise_jacobian(model_, G_pose);
   Eigen::MatrixXd L(dim_, G_pose.cols());
   L.topRows(pose_dim_) = G_pose;
   for (std::size_t i = 0; i < positions_.size(); ++i) {
     L.middleRows(pose_dim_ + 3 * static_cast<Eigen::Index>(i), 3) =
-        ekf::landmark_noise_jacobian(model_, positions_[i], G_pose);
+        ekf::landmark_noise_jacobian(positions_[i], G_rotation);
   }
   L = L * q_std.asDiagonal();
   P_.topLeftCorner(dim_, dim_).selfadjointView<Eigen::Lower>().rankUpdate(L);
@@ -115,14 +116,16 @@ Eigen::Matrix3d EkfSlam::landmark_covariance(std::uint64_t id) const {
 }
 
 Eigen::Matrix3d EkfSlam::physical_covariance(std::size_t slot) const {
-  // The physical error of the landmark is dm = rho_m + A phi (A = rotation_action(m)).
+  // The physical error of the landmark is dm = rho_m + A phi (A = rotation_action(m)); the
+  // landmark's rows come after phi's, so its block with phi is in the stored lower triangle.
   const Eigen::Index c = pose_dim_ + 3 * static_cast<Eigen::Index>(slot);
   const Eigen::Index r = pose_dim_ - rotation_row_;
-  const Eigen::MatrixXd cols = sym_cols(c, 3);
   const Eigen::MatrixXd A = ekf::rotation_action(model_, positions_[slot]);
-  const Eigen::MatrixXd P_phi = sym_cols(rotation_row_, r).middleRows(rotation_row_, r);
-  const Eigen::Matrix3d A_P = A * cols.middleRows(rotation_row_, r);
-  return cols.middleRows(c, 3) + A_P + A_P.transpose() + A * P_phi * A.transpose();
+  const Eigen::Matrix3d P_mm = P_.block<3, 3>(c, c).selfadjointView<Eigen::Lower>();
+  const Eigen::MatrixXd P_phi =
+      P_.block(rotation_row_, rotation_row_, r, r).selfadjointView<Eigen::Lower>();
+  const Eigen::Matrix3d P_m_phi_At = P_.block(c, rotation_row_, 3, r) * A.transpose();
+  return P_mm + P_m_phi_At + P_m_phi_At.transpose() + A * P_phi * A.transpose();
 }
 
 void EkfSlam::reserve(Eigen::Index dim) {

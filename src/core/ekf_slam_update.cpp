@@ -120,9 +120,10 @@ void EkfSlam::correct(const Eigen::MatrixXd& M, const Eigen::Matrix3d& S, const 
   const Eigen::VectorXd dx = K * nu;
   const Eigen::VectorXd d_pose = dx.head(pose_dim_);
   T_map_base_ = ekf::retract(model_, T_map_base_, d_pose);
+  const ekf::LandmarkRetraction move = ekf::landmark_retraction(model_, d_pose);
   for (std::size_t i = 0; i < positions_.size(); ++i) {
-    positions_[i] = ekf::retract_landmark(
-        model_, d_pose, positions_[i], dx.segment<3>(pose_dim_ + 3 * static_cast<Eigen::Index>(i)));
+    positions_[i] =
+        move.apply(positions_[i], dx.segment<3>(pose_dim_ + 3 * static_cast<Eigen::Index>(i)));
   }
 }
 

@@ -124,7 +124,7 @@ TEST_P(EkfModels, MotionJacobiansMatchFiniteDifferences) {
   Eigen::MatrixXd expected = Eigen::MatrixXd::Identity(p + 3, p + 3 + n);
   expected.topRightCorner(p, n) = G;
   expected.bottomRightCorner(3, n) =
-      landmark_noise_jacobian(model, Eigen::Vector3d(2.5, 0.4, 0.9), G);
+      landmark_noise_jacobian(Eigen::Vector3d(2.5, 0.4, 0.9), rotation_noise_jacobian(model, G));
   EXPECT_LT((J - expected).cwiseAbs().maxCoeff(), kTol) << J << "\nvs\n" << expected;
 }
 
