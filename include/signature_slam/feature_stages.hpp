@@ -42,9 +42,23 @@ std::size_t remove_outliers(const PointsF& points, std::vector<std::uint8_t>& ke
 
 /// Removes up to `count` dominant planes, largest first, among the points with keep[p]
 /// (pcl::SACSegmentation, RANSAC, its fixed seed): inliers within `distance` (m); stops at a plane
-/// of fewer than `min_points` inliers. Returns the planes removed; `removed` gets their points.
-std::size_t remove_planes(const PointsF& points, std::vector<std::uint8_t>& keep, int count,
-                          double distance, int iterations, int min_points, std::size_t& removed);
+/// of fewer than `min_points` inliers. Returns the planes removed, as (n, d) with |n| = 1 and
+/// n . p + d the signed distance (m) of p; `removed` gets their points.
+std::vector<Eigen::Vector4f> remove_planes(const PointsF& points, std::vector<std::uint8_t>& keep,
+                                           int count, double distance, int iterations,
+                                           int min_points, std::size_t& removed);
+
+/// Gives back the plane points that touch an object (features.hpp, stage 4): a point that
+/// remove_planes took (keep_before set, keep cleared) is kept again when it lies farther than
+/// `min_height` (m) from every plane of `planes` and within `radius` (m) of a point that no plane
+/// took and that stands more than 2 `distance` (m, the inlier distance remove_planes used) off
+/// every plane: an object, not the noise of a far plane. One pass: a point given back does not
+/// give back others. Returns the number of points given back.
+std::size_t restore_plane_contacts(const PointsF& points,
+                                   const std::vector<Eigen::Vector4f>& planes,
+                                   const std::vector<std::uint8_t>& keep_before,
+                                   std::vector<std::uint8_t>& keep, double distance,
+                                   double min_height, double radius);
 
 /// Radius neighbourhoods: the neighbours of point p (itself included, at distance 0) are
 /// index[begin[p] .. end[p]) with squared distances sq_dist at the same positions.

@@ -8,7 +8,10 @@
 //     with their mean colour (same grid, same order as pcl::VoxelGrid);
 //  3. statistical outlier removal (optional, pcl::StatisticalOutlierRemoval);
 //  4. removal of up to `plane_count` dominant planes (optional, RANSAC, pcl::SACSegmentation with
-//     its fixed internal seed, so deterministic; the floor, walls, a table top);
+//     its fixed internal seed, so deterministic; the floor, walls, a table top), except the
+//     inliers higher than `plane_contact_height` above their plane that touch (within 1.5 leaves)
+//     a point no plane took that stands more than 2 `plane_distance` off the planes: the bottom
+//     of an object standing on the plane;
 //  5. one radius search per point (radius `fpfh_radius`, on a uniform grid) shared by
 //  6. surface normals (PCA of the neighbours within `normal_radius`, flipped towards the sensor);
 //     a point with fewer than 3 such neighbours has no normal and is dropped ("isolated");
@@ -76,6 +79,10 @@ struct FeaturesConfig {
   double plane_distance = 0.02;  // m, RANSAC inlier distance to the plane
   int plane_iterations = 200;    // iterations, RANSAC per plane
   int plane_min_points = 500;    // points, a smaller plane is kept (and stops the removal)
+  // m, plane inliers farther than this from their plane that touch a kept point stay: the bases
+  // of objects standing on the table. Mean mOSD homogeneity (seeds 1-4): 0.905 at 5 mm, 0.902
+  // at 2.5 mm, 0.891 at 10 mm, 0.890 off (ARI 0.31 throughout). >= plane_distance: off.
+  double plane_contact_height = 0.005;
   double normal_radius = 0.075;  // m, neighbourhood of the normal PCA
   double fpfh_radius = 0.10;     // m, neighbourhood of SPFH and of the FPFH weighting
   int colour_k = 10;             // points, neighbours per colour signature (self included)
@@ -91,6 +98,7 @@ struct FeaturesConfig {
     require(plane_distance > 0.0, "features/plane_distance", "must be > 0");
     require(plane_iterations >= 1, "features/plane_iterations", "must be >= 1");
     require(plane_min_points >= 3, "features/plane_min_points", "must be >= 3");
+    require(plane_contact_height >= 0.0, "features/plane_contact_height", "must be >= 0");
     require(normal_radius > 0.0, "features/normal_radius", "must be > 0");
     require(fpfh_radius >= normal_radius && std::isfinite(fpfh_radius), "features/fpfh_radius",
             "must be finite and >= features/normal_radius (one search serves both)");
@@ -112,6 +120,7 @@ struct FeaturesConfig {
     v("plane_distance", plane_distance);
     v("plane_iterations", plane_iterations);
     v("plane_min_points", plane_min_points);
+    v("plane_contact_height", plane_contact_height);
     v("normal_radius", normal_radius);
     v("fpfh_radius", fpfh_radius);
     v("colour_k", colour_k);
@@ -128,6 +137,7 @@ struct FeatureCounts {
   std::size_t outliers_removed = 0;      // voxel points removed as statistical outliers
   std::size_t plane_points_removed = 0;  // voxel points removed as plane inliers
   std::size_t planes_removed = 0;        // planes removed
+  std::size_t plane_contacts_kept = 0;   // plane inliers kept as object bases (not in the above)
   std::size_t isolated_removed = 0;      // voxel points without a normal or an FPFH
   std::size_t output_points = 0;         // rows of the observations
 };

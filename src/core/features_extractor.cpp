@@ -13,6 +13,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// leaves: a plane point touches a kept point closer than this (the centroids of adjacent voxels
+// are about one leaf apart).
+constexpr double kContactLeaves = 1.5;
+
 double ms_since(Clock::time_point& start) {
   const Clock::time_point now = Clock::now();
   const double ms = std::chrono::duration<double, std::milli>(now - start).count();
@@ -77,9 +81,17 @@ std::vector<std::uint8_t> optional_filters(const FeaturesConfig& config,
   }
   out.ms.outliers = ms_since(t);
   if (config.plane_removal) {
-    out.counts.planes_removed = features::remove_planes(
+    const std::vector<std::uint8_t> keep_before = keep;
+    const auto planes = features::remove_planes(
         grid.points, keep, config.plane_count, config.plane_distance, config.plane_iterations,
         config.plane_min_points, out.counts.plane_points_removed);
+    out.counts.planes_removed = planes.size();
+    if (config.plane_contact_height < config.plane_distance) {
+      out.counts.plane_contacts_kept = features::restore_plane_contacts(
+          grid.points, planes, keep_before, keep, config.plane_distance,
+          config.plane_contact_height, kContactLeaves * config.leaf);
+      out.counts.plane_points_removed -= out.counts.plane_contacts_kept;
+    }
   }
   out.ms.planes = ms_since(t);
   return keep;

@@ -12,6 +12,10 @@
 #include <pcl/point_types.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include "signature_slam/feature_stages.hpp"
 
 namespace signature_slam::features {
@@ -56,10 +60,11 @@ std::size_t remove_outliers(const PointsF& points, std::vector<std::uint8_t>& ke
   return removed;
 }
 
-std::size_t remove_planes(const PointsF& points, std::vector<std::uint8_t>& keep, int count,
-                          double distance, int iterations, int min_points, std::size_t& removed) {
+std::vector<Eigen::Vector4f> remove_planes(const PointsF& points, std::vector<std::uint8_t>& keep,
+                                           int count, double distance, int iterations,
+                                           int min_points, std::size_t& removed) {
   removed = 0;
-  std::size_t planes = 0;
+  std::vector<Eigen::Vector4f> planes;
   for (int plane = 0; plane < count; ++plane) {
     std::vector<std::uint32_t> rows;
     const auto cloud = kept_cloud(points, keep, rows);
@@ -76,9 +81,53 @@ std::size_t remove_planes(const PointsF& points, std::vector<std::uint8_t>& keep
     if (inliers.indices.size() < static_cast<std::size_t>(min_points)) break;
     for (const auto i : inliers.indices) keep[rows[static_cast<std::size_t>(i)]] = 0;
     removed += inliers.indices.size();
-    ++planes;
+    Eigen::Vector4f model(coefficients.values.data());
+    planes.push_back(model / model.head<3>().norm());
   }
   return planes;
+}
+
+std::size_t restore_plane_contacts(const PointsF& points,
+                                   const std::vector<Eigen::Vector4f>& planes,
+                                   const std::vector<std::uint8_t>& keep_before,
+                                   std::vector<std::uint8_t>& keep, double distance,
+                                   double min_height, double radius) {
+  const auto height = [&](std::uint32_t p) {
+    float h = std::numeric_limits<float>::infinity();
+    for (const Eigen::Vector4f& plane : planes) {
+      h = std::min(h, std::abs(points.row(p).dot(plane.head<3>()) + plane[3]));
+    }
+    return h;
+  };
+  const auto reach = static_cast<float>(distance + radius);
+  std::vector<std::uint32_t> rows;   // candidates and anchors
+  std::vector<std::uint8_t> anchor;  // per entry of rows: a kept point (else a candidate)
+  for (std::uint32_t p = 0; p < keep.size(); ++p) {
+    if (keep_before[p] == 0) continue;
+    const float h = height(p);
+    const bool candidate = keep[p] == 0 && h > min_height;
+    const bool near_kept = keep[p] != 0 && h > 2.0f * static_cast<float>(distance) && h < reach;
+    if (!candidate && !near_kept) continue;
+    rows.push_back(p);
+    anchor.push_back(keep[p]);
+  }
+  PointsF subset(static_cast<Eigen::Index>(rows.size()), 3);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    subset.row(static_cast<Eigen::Index>(i)) = points.row(rows[i]);
+  }
+  const PointGrid grid(subset, static_cast<float>(radius));
+  const Neighbourhoods nb = grid.radius_neighbours(static_cast<float>(radius), 1);
+  std::size_t restored = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (anchor[i] != 0) continue;
+    for (std::size_t j = nb.begin[i]; j < nb.end[i]; ++j) {
+      if (anchor[nb.index[j]] == 0) continue;
+      keep[rows[i]] = 1;
+      ++restored;
+      break;
+    }
+  }
+  return restored;
 }
 
 }  // namespace signature_slam::features

@@ -57,7 +57,8 @@ TEST(FeaturesOnData, MilkSceneTableFlatCartonEdgesAndColours) {
   std::vector<std::uint8_t> keep(static_cast<std::size_t>(grid.points.rows()), 1);
   std::size_t table_points = 0;
   ASSERT_EQ(features::remove_planes(grid.points, keep, 1, config.plane_distance,
-                                    config.plane_iterations, config.plane_min_points, table_points),
+                                    config.plane_iterations, config.plane_min_points, table_points)
+                .size(),
             1u);
 
   std::vector<std::uint8_t> carton(r.obs.size(), 0);
@@ -88,13 +89,16 @@ TEST(FeaturesOnData, MilkSceneTableFlatCartonEdgesAndColours) {
   EXPECT_GT(median(a_carton), 5.0 * median(a_table));
   EXPECT_GT(tv(colour_distribution(c_table), colour_distribution(c_carton)), 0.3);
 
-  // The same RANSAC inside the extractor removes exactly those table points.
+  // The same RANSAC inside the extractor removes exactly those table points, less the carton's
+  // base that restore_plane_contacts gives back.
   FeaturesConfig planes = config;
   planes.plane_removal = true;
   const FeatureResult without = FeatureExtractor(planes).extract(scene, kIdentity);
-  EXPECT_EQ(without.counts.plane_points_removed, table_points);
   EXPECT_EQ(without.counts.planes_removed, 1u);
-  EXPECT_EQ(without.counts.output_points + without.counts.isolated_removed + table_points,
+  EXPECT_GT(without.counts.plane_contacts_kept, 0u);
+  EXPECT_EQ(without.counts.plane_points_removed + without.counts.plane_contacts_kept, table_points);
+  EXPECT_EQ(without.counts.output_points + without.counts.isolated_removed +
+                without.counts.plane_points_removed,
             without.counts.voxels);
 }
 
