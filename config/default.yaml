@@ -13,7 +13,7 @@ sampler:
   Psi0: [0.0184, 0.0, 0.0,
          0.0, 0.0184, 0.0,
          0.0, 0.0, 0.0184]  # m^2; NIW scale, row-major 3x3: prior mean Sigma = (2 cm)^2 I
-  q0: 0.5              # counts; symmetric Dirichlet prior per colour bin
+  q0: 4.0              # counts; symmetric Dirichlet prior per colour bin
   a0: 2.0              # Gamma shape of the angle rate lambda
   b0: 1.0              # angle units; Gamma rate of lambda (prior mean lambda = 2)
   ess_fraction: 0.5    # fraction of L; resample when ESS < ess_fraction * L

@@ -49,9 +49,12 @@ struct SamplerConfig {
   // m^2, NIW scale: prior mean of Sigma Psi0 / (nu0 - 4) = (2 cm)^2 I, an object part at a
   // 3 cm voxel; (3 cm)^2 lowered the homogeneity on the mOSD scenes (0.76-0.83).
   Eigen::Matrix3d Psi0 = Eigen::Matrix3d::Identity() * 0.0184;
-  // counts, symmetric Dirichlet per colour bin (< 1: clusters of few colours). 0.2-5 did no better
-  // on the mOSD scenes; q0 >= 20 or no colour merges touching objects (homogeneity 0.60-0.65).
-  double q0 = 0.5;
+  // counts, symmetric Dirichlet per colour bin. Printed packaging mixes colours within one object;
+  // a small q0 makes each cluster's colours sharp, so objects are cut along their prints. Mean
+  // mOSD ARI / homogeneity (seeds 1-4, BENCHMARKS.md) for q0 = 0.5, 2, 3, 4, 6, 8: 0.31 / 0.905,
+  // 0.45 / 0.903, 0.51 / 0.900, 0.55 / 0.897, 0.58 / 0.867, 0.58 / 0.859: from 6 on, touching
+  // objects merge. In the simulated rooms 4 also matched better than 0.5 (scripts/benchmark).
+  double q0 = 4.0;
   double a0 = 2.0;  // shape of the Gamma prior of lambda
   double b0 = 1.0;  // angle units, rate of that prior: prior mean lambda = 2 (mean angle 0.5)
   double ess_fraction = 0.5;  // fraction of L, resample when ESS < ess_fraction * L

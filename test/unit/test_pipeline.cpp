@@ -16,7 +16,8 @@
 namespace signature_slam {
 namespace {
 
-std::vector<SimulatedFrame> frames(int count) {
+// Frames `first` .. first + count - 1 of the simulated loop.
+std::vector<SimulatedFrame> frames(int count, int first = 0) {
   SimulatorConfig config;
   config.width = 160;
   config.height = 120;
@@ -26,12 +27,15 @@ std::vector<SimulatedFrame> frames(int count) {
   Simulator simulator(config, rng);
   std::vector<SimulatedFrame> out;
   SimulatedFrame frame;
-  while (static_cast<int>(out.size()) < count && simulator.next(frame)) {
+  for (int k = 0; static_cast<int>(out.size()) < count && simulator.next(frame); ++k) {
     frame.cloud.stamp_ns += 1'000'000'000;
-    out.push_back(frame);
+    if (k >= first) out.push_back(frame);
   }
   return out;
 }
+
+// The first frame with objects in view: the earlier ones see walls and floor only.
+constexpr int kObjectsInView = 12;
 
 Eigen::Isometry3d mounting() {
   SimulatorConfig config;
@@ -48,7 +52,7 @@ PipelineConfig config() {
 }
 
 TEST(Pipeline, SameSeedSameMapAndPoses) {
-  const auto sequence = frames(8);
+  const auto sequence = frames(8, kObjectsInView);
   Pipeline a(config(), mounting());
   Pipeline b(config(), mounting());
   for (const SimulatedFrame& f : sequence) {
@@ -141,7 +145,7 @@ TEST(Pipeline, ClustersCutByTheImageBorderAreNeverMapped) {
   off.pipeline.border_margin = 0;
   Pipeline with(config(), mounting()), without(off, mounting());
   std::size_t cut_with = 0, cut_without = 0, mapped_with = 0;
-  for (const SimulatedFrame& f : frames(8)) {
+  for (const SimulatedFrame& f : frames(8, kObjectsInView)) {
     const FrameReport a = with.process(f.cloud, f.T_odom_base);
     const FrameReport b = without.process(f.cloud, f.T_odom_base);
     cut_with += mapped_at_border(f, a, 8);
@@ -213,7 +217,7 @@ TEST(Pipeline, ALoadedMapRelocalisesTheNextSession) {
 // 0.3 m too high and then given the true mounting runs exactly as one made with it, and one left
 // with the wrong mounting does not. A non-rigid transform is refused.
 TEST(Pipeline, ExtrinsicsCanChangeBetweenFrames) {
-  const auto sequence = frames(6);
+  const auto sequence = frames(6, kObjectsInView);
   Eigen::Isometry3d wrong = mounting();
   wrong.translation().z() += 0.3;
   Pipeline right(config(), mounting());
