@@ -79,9 +79,9 @@ struct FeaturesConfig {
   double plane_distance = 0.02;  // m, RANSAC inlier distance to the plane
   int plane_iterations = 200;    // iterations, RANSAC per plane
   int plane_min_points = 500;    // points, a smaller plane is kept (and stops the removal)
-  // m, plane inliers farther than this from their plane that touch a kept point stay: the bases
-  // of objects standing on the table. Mean mOSD homogeneity (seeds 1-4): 0.905 at 5 mm, 0.902
-  // at 2.5 mm, 0.891 at 10 mm, 0.890 off (ARI 0.31 throughout). >= plane_distance: off.
+  // m, plane inliers farther than this from their plane that touch an object point stay: the
+  // bases of objects standing on the table. Mean mOSD ARI / homogeneity (seeds 1-4,
+  // BENCHMARKS.md): 0.545 / 0.897 at 5 mm, 0.507 / 0.853 off. >= plane_distance: off.
   double plane_contact_height = 0.005;
   double normal_radius = 0.075;  // m, neighbourhood of the normal PCA
   double fpfh_radius = 0.10;     // m, neighbourhood of SPFH and of the FPFH weighting

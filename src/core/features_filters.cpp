@@ -101,15 +101,15 @@ std::size_t restore_plane_contacts(const PointsF& points,
   };
   const auto reach = static_cast<float>(distance + radius);
   std::vector<std::uint32_t> rows;   // candidates and anchors
-  std::vector<std::uint8_t> anchor;  // per entry of rows: a kept point (else a candidate)
+  std::vector<std::uint8_t> anchor;  // per entry of rows: an object point (else a candidate)
   for (std::uint32_t p = 0; p < keep.size(); ++p) {
     if (keep_before[p] == 0) continue;
     const float h = height(p);
     const bool candidate = keep[p] == 0 && h > min_height;
-    const bool near_kept = keep[p] != 0 && h > 2.0f * static_cast<float>(distance) && h < reach;
-    if (!candidate && !near_kept) continue;
+    const bool is_anchor = keep[p] != 0 && h > 2.0f * static_cast<float>(distance) && h < reach;
+    if (!candidate && !is_anchor) continue;
     rows.push_back(p);
-    anchor.push_back(keep[p]);
+    anchor.push_back(is_anchor ? 1 : 0);
   }
   PointsF subset(static_cast<Eigen::Index>(rows.size()), 3);
   for (std::size_t i = 0; i < rows.size(); ++i) {
