@@ -1,8 +1,10 @@
-// The per-row diagnostics of scene_evaluation.hpp: objects of rows, the partition without
-// straddling rows (expected partitions worked out by hand in the comments), and colour
-// signatures within groups (against the features stage on a real mOSD scene, and by hand).
+// scene_evaluation.hpp: the voxel scores of a hand-built scene, and the per-row diagnostics:
+// objects of rows, the partition without straddling rows (expected partitions worked out by hand in
+// the comments), and colour signatures within groups (against the features stage on a real mOSD
+// scene, and by hand).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "common/test_data.hpp"
@@ -15,6 +17,53 @@ namespace {
 
 bool is_object(std::int64_t object) {
   return object >= 2;
+}
+
+// Raw points in unit voxels (leaf 1 m), each voxel x = 0..5 holding the points listed:
+//   x=0: 3 x label 21, row 0 (cluster 5)          -> object 2, cluster 5
+//   x=1: 2 x label 21 and 1 x 31, row 1 (cluster 5) -> object 2 (majority), cluster 5
+//   x=2: 3 x label 31, row 2 (cluster 6)          -> object 3, cluster 6
+//   x=3: 2 x label 31, dropped                    -> object 3, the dropped cluster
+//   x=4: 2 x label 5 (table), row 3 (cluster 6)   -> not an object, not evaluated
+//   plus one NaN point, skipped.
+// So truth (2, 2, 3, 3) against clusters (5, 5, 6, dropped): every cluster pure (homogeneity 1),
+// object 3 split in two (completeness < 1).
+TEST(SceneEvaluation, ScoresTheMajoritiesOfTheVoxels) {
+  RawCloud cloud;
+  FeatureResult features;
+  const auto add = [&](float x, std::uint32_t label, std::int32_t row) {
+    cloud.xyz.insert(cloud.xyz.end(), {x, 0.5f, 0.5f});
+    cloud.labels.push_back(label);
+    features.point_of_raw.push_back(row);
+  };
+  for (int i = 0; i < 3; ++i) add(0.5f, 21, 0);
+  for (int i = 0; i < 2; ++i) add(1.5f, 21, 1);
+  add(1.5f, 31, 1);
+  for (int i = 0; i < 3; ++i) add(2.5f, 31, 2);
+  for (int i = 0; i < 2; ++i) add(3.5f, 31, -1);
+  for (int i = 0; i < 2; ++i) add(4.5f, 5, 3);
+  add(std::nanf(""), 21, -1);
+  cloud.width = static_cast<std::uint32_t>(cloud.size());
+  cloud.height = 1;
+  features.obs.positions = Positions::Zero(4, 3);
+  std::vector<ClusterSummary> clusters(2);
+  clusters[0].id = 5;
+  clusters[0].point_indices = {0, 1};
+  clusters[1].id = 6;
+  clusters[1].point_indices = {2, 3};
+  const SceneScores s =
+      evaluate_scene(cloud, features, clusters, 1.0, mosd_object_label, is_object);
+  const ClusteringScores expected = clustering_scores({2, 2, 3, 3}, {5, 5, 6, -1});
+  EXPECT_EQ(s.voxels, 4u);
+  EXPECT_EQ(s.objects, 2u);
+  EXPECT_EQ(s.clusters, 3u);
+  EXPECT_DOUBLE_EQ(s.scores.homogeneity, 1.0);
+  EXPECT_LT(s.scores.completeness, 1.0);
+  EXPECT_DOUBLE_EQ(s.scores.completeness, expected.completeness);
+  EXPECT_DOUBLE_EQ(s.scores.ari, expected.ari);
+  cloud.labels.pop_back();
+  EXPECT_THROW(evaluate_scene(cloud, features, clusters, 1.0, mosd_object_label, is_object),
+               std::invalid_argument);
 }
 
 TEST(SceneEvaluation, ObjectOfRowsIsTheMajorityOfTheRowsRawPoints) {
