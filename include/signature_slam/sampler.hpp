@@ -121,7 +121,8 @@ struct FrameResult {
 /// sweeps and split-merge moves, without the multinomial coefficients no partition changes.
 /// Higher is more probable under the model: it tells whether a partition the sampler did not
 /// output (e.g. the ground truth) is one it should have found. `cluster_of_row[i]` labels row i;
-/// equal labels are one cluster. Throws std::invalid_argument when the sizes differ.
+/// equal labels are one cluster. Throws std::invalid_argument when the sizes differ or the
+/// observations are malformed (as `SmcSampler::step`).
 double log_partition_posterior(const Observations& obs,
                                const std::vector<std::int64_t>& cluster_of_row,
                                const SamplerConfig& config);

@@ -35,10 +35,10 @@ bool is_object(std::int64_t object) {
 }
 
 // log p(z, x) of the output, of the objects, and of the output without straddling rows.
-cli::JsonObject log_posteriors(const RawCloud& cloud, const FeatureResult& features,
-                               const FrameResult& clustering, const SamplerConfig& config) {
+cli::JsonObject log_posteriors(const FeatureResult& features, const FrameResult& clustering,
+                               const std::vector<std::int64_t>& objects,
+                               const SamplerConfig& config) {
   const std::vector<std::int64_t> output = cluster_of_rows(features, clustering.clusters);
-  const std::vector<std::int64_t> objects = object_of_rows(cloud, features, mosd_object_label);
   const auto score = [&](const std::vector<std::int64_t>& partition) {
     return log_partition_posterior(features.obs, partition, config);
   };
@@ -64,9 +64,12 @@ int run(const cli::Args& args) {
   Rng rng(static_cast<Rng::result_type>(config.pipeline.seed));
   const Stopwatch total;
   FeatureResult features = extractor.extract(cloud, Eigen::Isometry3d::Identity());
+  const std::vector<std::int64_t> objects = args.has("evaluate")
+                                                ? object_of_rows(cloud, features, mosd_object_label)
+                                                : std::vector<std::int64_t>{};
   if (args.has("colour-within-objects") && features.colour) {
-    features.obs.colour_counts = colour_signatures_within_groups(
-        features.obs, features.rgb, object_of_rows(cloud, features, mosd_object_label));
+    features.obs.colour_counts =
+        colour_signatures_within_groups(features.obs, features.rgb, objects);
   }
   const Stopwatch sampling;
   const FrameResult clustering = sampler.step(features.obs, rng);
@@ -81,7 +84,7 @@ int run(const cli::Args& args) {
     out.add("ari", s.scores.ari).add("homogeneity", s.scores.homogeneity);
     out.add("completeness", s.scores.completeness).add("objects", s.objects);
     out.add("evaluated_voxels", s.voxels).add("clusters_on_objects", s.clusters);
-    out.add("log_posterior", log_posteriors(cloud, features, clustering, config.sampler));
+    out.add("log_posterior", log_posteriors(features, clustering, objects, config.sampler));
   }
   if (args.has("out")) {
     features.rgb = cluster_rgb(features.obs.size(), clustering.clusters, 60);

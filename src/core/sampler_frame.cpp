@@ -13,11 +13,14 @@ constexpr double kMaxCoordinate = 1e4;  // m
 constexpr double kMaxAngle = 1e6;       // angle sums stay finite
 constexpr int kMaxColourK = 1000;       // counts per colour signature
 
-void refuse(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument("SmcSampler::step: observations: " + what);
-}
+struct Refuse {
+  const char* caller;
+  void operator()(bool ok, const std::string& what) const {
+    if (!ok) throw std::invalid_argument(std::string(caller) + ": observations: " + what);
+  }
+};
 
-void check_colour(const Observations& obs) {
+void check_colour(const Observations& obs, const Refuse& refuse) {
   const auto n = static_cast<Eigen::Index>(obs.size());
   refuse(obs.colour_counts.rows() == n, "colour_counts has " +
                                             std::to_string(obs.colour_counts.rows()) +
@@ -35,7 +38,8 @@ void check_colour(const Observations& obs) {
 
 }  // namespace
 
-void check_observations(const Observations& obs) {
+void check_observations(const Observations& obs, const char* caller) {
+  const Refuse refuse{caller};
   const auto n = static_cast<Eigen::Index>(obs.size());
   refuse(obs.positions.allFinite(), "positions contain NaN or infinite values");
   // Squared Mahalanobis distances of points 1e4 m away stay far from overflow.
@@ -46,7 +50,7 @@ void check_observations(const Observations& obs) {
   refuse(obs.angles.allFinite(), "angles contain NaN or infinite values");
   refuse(n == 0 || obs.angles.minCoeff() >= 0.0, "angles must be >= 0");
   refuse(n == 0 || obs.angles.maxCoeff() <= kMaxAngle, "angles must be <= 1e6");
-  if (obs.has_colour()) check_colour(obs);
+  if (obs.has_colour()) check_colour(obs, refuse);
 }
 
 void prepare_frame(const Observations& obs, const SamplerConfig& config, PredictiveTables& tables,

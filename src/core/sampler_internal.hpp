@@ -1,6 +1,7 @@
 // Private to the sampler: one frame's prepared observations and one particle's state.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -30,11 +31,16 @@ struct Frame {
   const double* position(std::size_t n) const { return positions + 3 * n; }
 };
 
-/// Throws std::invalid_argument naming the problem when `obs` is malformed.
-void check_observations(const Observations& obs);
+/// Throws std::invalid_argument naming `caller` and the problem when `obs` is malformed.
+void check_observations(const Observations& obs, const char* caller = "SmcSampler::step");
 /// Fills `frame` from `obs` (already checked); grows the colour tables as needed.
 void prepare_frame(const Observations& obs, const SamplerConfig& config, PredictiveTables& tables,
                    Frame& frame);
+
+/// log of the urn factor alpha Gamma(n) of a cluster born in this frame with n points.
+inline double log_urn_factor(int n, double log_alpha) {
+  return log_alpha + std::lgamma(static_cast<double>(n));
+}
 
 struct Cluster {
   std::uint64_t id = 0;  // 0 until the sampler numbers it after the frame of its birth

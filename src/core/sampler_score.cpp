@@ -1,9 +1,10 @@
-// The log posterior of one frame's partition (sampler.hpp, log_partition_posterior).
+// The log posterior of one frame's partition (sampler.hpp, log_partition_posterior): the first
+// frame's target of the sweeps and split-merge moves (sampler_split_merge.cpp).
 #include <cmath>
 #include <map>
 #include <stdexcept>
 
-#include "signature_slam/sampler.hpp"
+#include "sampler_internal.hpp"
 
 namespace signature_slam {
 
@@ -13,30 +14,24 @@ double log_partition_posterior(const Observations& obs,
   if (cluster_of_row.size() != obs.size()) {
     throw std::invalid_argument("log_partition_posterior: one cluster label per row is needed");
   }
+  detail::check_observations(obs, "log_partition_posterior");
+  PredictiveTables tables;
+  detail::Frame frame;
+  detail::prepare_frame(obs, config, tables, frame);
   std::map<std::int64_t, ClusterStats> clusters;
-  std::vector<std::int32_t> bins;
-  std::vector<std::int32_t> counts;
-  for (std::size_t i = 0; i < obs.size(); ++i) {
-    ClusterStats& stats = clusters.try_emplace(cluster_of_row[i], obs.colour_bins()).first->second;
-    bins.clear();
-    counts.clear();
-    for (int b = 0; b < obs.colour_bins(); ++b) {
-      const std::int32_t count = obs.colour_counts(static_cast<Eigen::Index>(i), b);
-      if (count == 0) continue;
-      bins.push_back(b);
-      counts.push_back(count);
-    }
-    const SparseColour colour{bins.data(), counts.data(), static_cast<int>(bins.size())};
-    stats.add(obs.positions.row(static_cast<Eigen::Index>(i)).transpose(), colour,
-              obs.angles[static_cast<Eigen::Index>(i)]);
+  for (std::size_t i = 0; i < frame.n_points; ++i) {
+    clusters.try_emplace(cluster_of_row[i], frame.colour_bins)
+        .first->second.add(Eigen::Map<const Eigen::Vector3d>(frame.position(i)), frame.colour(i),
+                           frame.angles[i]);
   }
   double log_p = 0.0;
-  for (std::size_t i = 0; i < obs.size(); ++i)
+  for (std::size_t i = 0; i < frame.n_points; ++i)
     log_p -= std::log(config.alpha + static_cast<double>(i));
+  const double log_alpha = std::log(config.alpha);
   const ClusterPrior prior = config.prior();
   for (const auto& [label, stats] : clusters) {
-    log_p += std::log(config.alpha) + std::lgamma(static_cast<double>(stats.n())) +
-             log_marginal(prior, stats, obs.has_colour());
+    log_p += detail::log_urn_factor(stats.n(), log_alpha) +
+             log_marginal(prior, stats, frame.colour_bins > 0);
   }
   return log_p;
 }

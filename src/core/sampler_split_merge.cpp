@@ -37,11 +37,6 @@ namespace signature_slam::detail {
 
 namespace {
 
-// log of the urn factor alpha Gamma(n) of a cluster born in this frame with n points.
-double log_urn_factor(int n, double log_alpha) {
-  return log_alpha + std::lgamma(static_cast<double>(n));
-}
-
 // One side of a proposed split while it is being allocated.
 struct Side {
   ClusterStats stats;
