@@ -28,17 +28,17 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(PNG REQUIRED)
 
 # What the ROS glue's headers need (exported to dependents), and what only our executables use.
-set(SIGNATURE_SLAM_ROS_DEPS roscpp tf2_ros tf2_eigen sensor_msgs geometry_msgs nav_msgs
+set(SIGNATURE_SLAM_ROS_DEPS roscpp rosbag tf2_ros tf2_eigen sensor_msgs geometry_msgs nav_msgs
                             visualization_msgs std_srvs)
-set(SIGNATURE_SLAM_ROS_PRIVATE_DEPS rosbag)
+set(SIGNATURE_SLAM_ROS_PRIVATE_DEPS tf2_msgs)
 if(NOT SIGNATURE_SLAM_CORE_ONLY)
   find_package(catkin REQUIRED COMPONENTS ${SIGNATURE_SLAM_ROS_DEPS} ${SIGNATURE_SLAM_ROS_PRIVATE_DEPS})
-  # The core library is exported twice from one config file: catkin's variables
-  # (signature_slam_LIBRARIES, ..._INCLUDE_DIRS) and, from the extras file, the imported target
-  # signature_slam::core for find_package(signature_slam CONFIG).
+  # The libraries are exported twice from one config file: catkin's variables
+  # (signature_slam_LIBRARIES, ..._INCLUDE_DIRS) and, from the extras file, the imported targets
+  # signature_slam::core, ::sim, ::eval and ::ros for find_package(signature_slam CONFIG).
   catkin_package(
     INCLUDE_DIRS include
-    LIBRARIES signature_slam_core signature_slam_ros
+    LIBRARIES signature_slam_core signature_slam_sim signature_slam_eval signature_slam_ros
     CATKIN_DEPENDS ${SIGNATURE_SLAM_ROS_DEPS}
     CFG_EXTRAS signature_slam-extras.cmake)
 endif()

@@ -1,23 +1,103 @@
-# The core library: no ROS. Public headers need only Eigen; PCL, SQLite, yaml-cpp, libpng stay private
-# (PCL headers only in the features sources).
-file(GLOB SIGNATURE_SLAM_CORE_SOURCES CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/core/*.cpp")
+# The ROS-free libraries, one folder per module in src/ and include/signature_slam/:
+#  - signature_slam_core: what a user links to do SLAM (common, io, features, sampler, matching,
+#    ekf, pipeline, display). Public headers need only Eigen; PCL, SQLite, yaml-cpp, libpng stay
+#    private (PCL headers only in features/filters.cpp and io/pcd_io.cpp).
+#  - signature_slam_sim: the simulated Kinect sequences (sim).
+#  - signature_slam_eval: metrics, association scoring, scene evaluation and the PCL reference
+#    chain of the tests (eval).
+# Private headers stay in src/<module>/; the libraries and the tests include them as
+# "<module>/<name>.hpp" through signature_slam_private.
+
+set(SIGNATURE_SLAM_CORE_SOURCES
+  src/common/yaml_params.cpp
+  src/display/colour_display.cpp
+  src/display/ellipsoid.cpp
+  src/ekf/measurement_model.cpp
+  src/ekf/pose_model.cpp
+  src/ekf/slam.cpp
+  src/ekf/slam_update.cpp
+  src/features/colour.cpp
+  src/features/descriptors.cpp
+  src/features/extractor.cpp
+  src/features/filters.cpp
+  src/features/grid.cpp
+  src/features/voxel.cpp
+  src/io/depth_image.cpp
+  src/io/image_io.cpp
+  src/io/pcd_io.cpp
+  src/io/rgbd_sequence.cpp
+  src/io/trajectory_io.cpp
+  src/matching/decision.cpp
+  src/matching/decision_merge.cpp
+  src/matching/divergence.cpp
+  src/matching/map_codec.cpp
+  src/matching/map_file.cpp
+  src/matching/map_load.cpp
+  src/matching/map_sqlite.cpp
+  src/matching/map_store.cpp
+  src/pipeline/pipeline.cpp
+  src/pipeline/pipeline_config.cpp
+  src/pipeline/pose_covariance.cpp
+  src/pipeline/run_statistics.cpp
+  src/sampler/cluster_draws.cpp
+  src/sampler/cluster_model.cpp
+  src/sampler/frame.cpp
+  src/sampler/particle.cpp
+  src/sampler/predictive_cache.cpp
+  src/sampler/sampler.cpp
+  src/sampler/score.cpp
+  src/sampler/split_merge.cpp)
+
+set(SIGNATURE_SLAM_SIM_SOURCES
+  src/sim/camera.cpp
+  src/sim/config.cpp
+  src/sim/path.cpp
+  src/sim/pcd.cpp
+  src/sim/scene.cpp
+  src/sim/simulator.cpp
+  src/sim/world.cpp)
+
+set(SIGNATURE_SLAM_EVAL_SOURCES
+  src/eval/association_evaluation.cpp
+  src/eval/clustering_metrics.cpp
+  src/eval/pcl_reference.cpp
+  src/eval/scene_evaluation.cpp
+  src/eval/trajectory_alignment.cpp
+  src/eval/trajectory_metrics.cpp)
+
+add_library(signature_slam_private INTERFACE)
+target_include_directories(signature_slam_private INTERFACE ${PROJECT_SOURCE_DIR}/src)
+
 add_library(signature_slam_core SHARED ${SIGNATURE_SLAM_CORE_SOURCES})
-add_library(signature_slam::core ALIAS signature_slam_core)
-signature_slam_strict(signature_slam_core)
-target_include_directories(signature_slam_core PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
-target_include_directories(signature_slam_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_compile_definitions(signature_slam_core PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(signature_slam_core
   PUBLIC Eigen3::Eigen
   PRIVATE ${PCL_LIBRARIES} SQLite::SQLite3 yaml-cpp PNG::PNG OpenMP::OpenMP_CXX)
+add_library(signature_slam_sim SHARED ${SIGNATURE_SLAM_SIM_SOURCES})
+target_link_libraries(signature_slam_sim PUBLIC signature_slam_core)
+add_library(signature_slam_eval SHARED ${SIGNATURE_SLAM_EVAL_SOURCES})
+target_link_libraries(signature_slam_eval PUBLIC signature_slam_core PRIVATE ${PCL_LIBRARIES})
+
+foreach(lib core sim eval)
+  set(target signature_slam_${lib})
+  add_library(signature_slam::${lib} ALIAS ${target})
+  signature_slam_strict(${target})
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+  target_include_directories(${target} SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(${target} PRIVATE ${PCL_DEFINITIONS})
+  target_link_libraries(${target} PRIVATE signature_slam_private)
+  if(NOT SIGNATURE_SLAM_CORE_ONLY)
+    install(TARGETS ${target} LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+  endif()
+endforeach()
 if(NOT SIGNATURE_SLAM_CORE_ONLY)
-  install(TARGETS signature_slam_core LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+  # Only public headers live in include/ (private ones are in src/<module>/).
   install(DIRECTORY include/signature_slam/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 endif()
 
-# Offline tools (nodes/tools/*.cpp) need only the core library, so they build in both modes.
-file(GLOB _tools CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/nodes/tools/*.cpp")
-foreach(source ${_tools})
-  signature_slam_executable(${source} signature_slam_core)
-endforeach()
+# Offline tools (nodes/tools/) need only the ROS-free libraries, so they build in both modes.
+signature_slam_executable(nodes/tools/cluster_cloud.cpp signature_slam_eval)
+signature_slam_executable(nodes/tools/ekf_replay.cpp signature_slam_core)
+signature_slam_executable(nodes/tools/evaluate_trajectory.cpp signature_slam_eval)
+signature_slam_executable(nodes/tools/extract_features.cpp signature_slam_core)
+signature_slam_executable(nodes/tools/map_tool.cpp signature_slam_core)
+signature_slam_executable(nodes/tools/simulate_sequence.cpp signature_slam_sim)

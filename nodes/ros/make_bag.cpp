@@ -4,8 +4,8 @@
 #include <filesystem>
 
 #include "cli.hpp"
-#include "signature_slam/pcd_io.hpp"
-#include "signature_slam/rgbd_sequence.hpp"
+#include "signature_slam/io/pcd_io.hpp"
+#include "signature_slam/io/rgbd_sequence.hpp"
 #include "signature_slam/ros/bag_writer.hpp"
 
 namespace {

@@ -9,14 +9,16 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "cli.hpp"
 #include "json.hpp"
+#include "signature_slam/common/stopwatch.hpp"
+#include "signature_slam/common/yaml_params.hpp"
+#include "signature_slam/eval/association_evaluation.hpp"
 #include "signature_slam/ros/cloud_msg.hpp"
 #include "signature_slam/ros/ros_config.hpp"
 #include "signature_slam/ros/slam_driver.hpp"
-#include "signature_slam/stopwatch.hpp"
-#include "signature_slam/yaml_params.hpp"
 
 namespace {
 
@@ -85,7 +87,9 @@ void progress(std::size_t done, std::size_t total, double seconds, std::size_t l
   if (done == total) std::fputc('\n', stderr);
 }
 
-void run_bag(const rosbag::Bag& bag, const std::string& topic, ros_glue::SlamDriver& driver) {
+// Clouds with ground-truth labels (simulated bags) are scored for association as they pass.
+void run_bag(const rosbag::Bag& bag, const std::string& topic, ros_glue::SlamDriver& driver,
+             std::optional<AssociationScorer>& scorer) {
   const auto tf = read_tf(bag);
   rosbag::View view(bag, rosbag::TopicQuery(topic));
   const Stopwatch clock;
@@ -96,8 +100,13 @@ void run_bag(const rosbag::Bag& bag, const std::string& topic, ros_glue::SlamDri
     std::string why;
     try {
       if (!msg) throw std::invalid_argument("not a sensor_msgs/PointCloud2 message");
-      if (!driver.process(ros_glue::from_message(*msg), m.size(), *tf, why)) {
+      const RawCloud cloud = ros_glue::from_message(*msg);
+      const auto report = driver.process(cloud, m.size(), *tf, why);
+      if (!report) {
         std::fprintf(stderr, "process_bag: frame %zu skipped: %s\n", done, why.c_str());
+      } else if (!cloud.labels.empty()) {
+        if (!scorer) scorer.emplace();
+        scorer->add(cloud, *report);
       }
     } catch (const std::exception& e) {
       std::fprintf(stderr, "process_bag: frame %zu skipped: %s\n", done, e.what());
@@ -125,7 +134,8 @@ void write_stats(const std::string& path, const RunStatistics& stats) {
   if (!out) throw std::runtime_error(path + ": cannot write the statistics");
 }
 
-cli::JsonObject summary(const ros_glue::SlamDriver& driver, std::size_t map_bytes) {
+cli::JsonObject summary(const ros_glue::SlamDriver& driver, std::size_t map_bytes,
+                        const std::optional<AssociationScorer>& scorer) {
   const RunStatistics& stats = driver.statistics();
   const std::size_t landmarks = driver.pipeline() ? driver.pipeline()->map().size() : 0;
   cli::JsonObject ms;
@@ -145,7 +155,8 @@ cli::JsonObject summary(const ros_glue::SlamDriver& driver, std::size_t map_byte
       "compression_ratio",
       map_bytes ? static_cast<double>(stats.raw_bytes()) / static_cast<double>(map_bytes) : 0.0);
   out.add("ms", ms);
-  if (const AssociationScores* a = driver.association()) {
+  if (scorer) {
+    const AssociationScores* a = &scorer->scores();
     cli::JsonObject scores;
     scores.add("precision", a->precision()).add("duplicates", a->duplicate_share());
     scores.add("revisits", a->revisits).add("duplicate_revisits", a->duplicate_revisits);
@@ -170,7 +181,8 @@ int run(const cli::Args& args) {
   }
   ros_glue::SlamDriver driver(
       options.pipeline, {options.ros.map_frame, options.ros.odom_frame, options.ros.base_frame});
-  run_bag(bag, options.ros.cloud_topic, driver);
+  std::optional<AssociationScorer> scorer;
+  run_bag(bag, options.ros.cloud_topic, driver, scorer);
   if (driver.pipeline() == nullptr) throw std::runtime_error("no frame could be processed");
   const std::string map_path =
       args.get("map", std::filesystem::temp_directory_path() /
@@ -181,7 +193,7 @@ int run(const cli::Args& args) {
   if (args.has("trajectory")) write_tum(args.get("trajectory"), driver.trajectory());
   if (args.has("odometry")) write_tum(args.get("odometry"), driver.odometry());
   if (args.has("stats")) write_stats(args.get("stats"), driver.statistics());
-  std::printf("%s\n", summary(driver, map_bytes).str().c_str());
+  std::printf("%s\n", summary(driver, map_bytes, scorer).str().c_str());
   return 0;
 }
 

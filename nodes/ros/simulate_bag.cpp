@@ -2,10 +2,10 @@
 #include <cstdio>
 
 #include "cli.hpp"
+#include "signature_slam/common/yaml_params.hpp"
+#include "signature_slam/io/trajectory_io.hpp"
 #include "signature_slam/ros/bag_writer.hpp"
-#include "signature_slam/simulator.hpp"
-#include "signature_slam/trajectory_io.hpp"
-#include "signature_slam/yaml_params.hpp"
+#include "signature_slam/sim/simulator.hpp"
 
 namespace {
 

@@ -1,7 +1,7 @@
 // slam_node: the pipeline on a live or played-back Kinect (see README "Running the node").
-#include "signature_slam/ros/slam_node.hpp"
-
 #include <ros/ros.h>
+
+#include "signature_slam/ros/run_node.hpp"
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "slam_node");

@@ -4,12 +4,12 @@
 
 #include "cli.hpp"
 #include "json.hpp"
-#include "signature_slam/colour_display.hpp"
-#include "signature_slam/pcd_io.hpp"
-#include "signature_slam/pipeline.hpp"
-#include "signature_slam/scene_evaluation.hpp"
-#include "signature_slam/stopwatch.hpp"
-#include "signature_slam/yaml_params.hpp"
+#include "signature_slam/common/stopwatch.hpp"
+#include "signature_slam/common/yaml_params.hpp"
+#include "signature_slam/display/colour_display.hpp"
+#include "signature_slam/eval/scene_evaluation.hpp"
+#include "signature_slam/io/pcd_io.hpp"
+#include "signature_slam/pipeline/pipeline.hpp"
 
 namespace {
 

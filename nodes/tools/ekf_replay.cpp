@@ -13,8 +13,8 @@
 #include <string>
 
 #include "cli.hpp"
-#include "signature_slam/ekf.hpp"
-#include "signature_slam/yaml_params.hpp"
+#include "signature_slam/common/yaml_params.hpp"
+#include "signature_slam/ekf/ekf.hpp"
 
 namespace {
 

@@ -1,12 +1,12 @@
 // evaluate_trajectory: ATE and RPE of an estimated trajectory against a reference (ground
-// truth), both TUM files, with evo's definitions (signature_slam/trajectory_metrics.hpp).
+// truth), both TUM files, with evo's definitions (signature_slam/eval/trajectory_metrics.hpp).
 #include <cstdio>
 #include <fstream>
 #include <string>
 
 #include "cli.hpp"
 #include "json.hpp"
-#include "signature_slam/trajectory_metrics.hpp"
+#include "signature_slam/eval/trajectory_metrics.hpp"
 
 namespace {
 

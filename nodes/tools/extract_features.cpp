@@ -5,9 +5,9 @@
 #include <string>
 
 #include "cli.hpp"
-#include "signature_slam/features.hpp"
-#include "signature_slam/pcd_io.hpp"
-#include "signature_slam/yaml_params.hpp"
+#include "signature_slam/common/yaml_params.hpp"
+#include "signature_slam/features/features.hpp"
+#include "signature_slam/io/pcd_io.hpp"
 
 namespace {
 

@@ -12,8 +12,8 @@
 #include <string>
 
 #include "cli.hpp"
-#include "signature_slam/colour_display.hpp"
-#include "signature_slam/map_store.hpp"
+#include "signature_slam/display/colour_display.hpp"
+#include "signature_slam/matching/map_store.hpp"
 
 namespace {
 

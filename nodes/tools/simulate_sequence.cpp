@@ -7,9 +7,9 @@
 #include <string>
 
 #include "cli.hpp"
-#include "signature_slam/simulator.hpp"
-#include "signature_slam/trajectory_io.hpp"
-#include "signature_slam/yaml_params.hpp"
+#include "signature_slam/common/yaml_params.hpp"
+#include "signature_slam/io/trajectory_io.hpp"
+#include "signature_slam/sim/simulator.hpp"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "signature_slam/depth_image.hpp"
+#include "signature_slam/io/depth_image.hpp"
 
 namespace signature_slam::ros_glue {
 namespace {

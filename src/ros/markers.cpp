@@ -2,8 +2,8 @@
 
 #include <tf2_eigen/tf2_eigen.h>
 
-#include "signature_slam/colour_display.hpp"
-#include "signature_slam/ellipsoid.hpp"
+#include "signature_slam/display/colour_display.hpp"
+#include "signature_slam/display/ellipsoid.hpp"
 #include "signature_slam/ros/cloud_msg.hpp"
 
 namespace signature_slam::ros_glue {

@@ -1,7 +1,7 @@
 #include <algorithm>
 
+#include "ros/slam_node.hpp"
 #include "signature_slam/ros/ros_params.hpp"
-#include "signature_slam/ros/slam_node.hpp"
 
 namespace signature_slam::ros_glue {
 namespace {

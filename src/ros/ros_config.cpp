@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "signature_slam/pipeline.hpp"
+#include "signature_slam/pipeline/pipeline.hpp"
 
 namespace signature_slam::ros_glue {
 

@@ -48,10 +48,6 @@ std::optional<FrameReport> SlamDriver::process(const RawCloud& cloud, std::size_
   FrameReport report = pipeline_->process(cloud, *T_odom_base);
   trajectory_.push_back({report.stamp_ns, report.T_map_base});
   odometry_.push_back({report.stamp_ns, *T_odom_base});
-  if (!cloud.labels.empty()) {
-    scorer_.add(cloud, report);
-    scored_ = true;
-  }
   statistics_.add(frame_stats(report, pipeline_->map().size(), raw_bytes));
   return report;
 }
@@ -61,8 +57,6 @@ void SlamDriver::reset() {
   initial_map_ = MapStore();
   trajectory_.clear();
   odometry_.clear();
-  scorer_ = AssociationScorer();
-  scored_ = false;
   statistics_ = RunStatistics();
   skipped_ = 0;
 }

@@ -1,4 +1,4 @@
-#include "signature_slam/ros/slam_node.hpp"
+#include "ros/slam_node.hpp"
 
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <tf2_eigen/tf2_eigen.h>

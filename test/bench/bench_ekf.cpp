@@ -6,8 +6,8 @@
 
 #include <random>
 
-#include "signature_slam/ekf.hpp"
-#include "signature_slam/ekf_models.hpp"
+#include "signature_slam/ekf/ekf.hpp"
+#include "signature_slam/ekf/ekf_models.hpp"
 
 namespace signature_slam {
 namespace {

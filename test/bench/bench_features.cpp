@@ -7,9 +7,9 @@
 #include <benchmark/benchmark.h>
 
 #include "common/test_data.hpp"
-#include "signature_slam/features.hpp"
-#include "signature_slam/pcd_io.hpp"
-#include "signature_slam/pcl_reference.hpp"
+#include "eval/pcl_reference.hpp"
+#include "signature_slam/features/features.hpp"
+#include "signature_slam/io/pcd_io.hpp"
 
 namespace {
 

@@ -15,8 +15,8 @@
 #include <string>
 
 #include "common/random_landmarks.hpp"
-#include "signature_slam/decision.hpp"
-#include "signature_slam/map_store.hpp"
+#include "signature_slam/matching/decision.hpp"
+#include "signature_slam/matching/map_store.hpp"
 
 namespace {
 

@@ -6,9 +6,9 @@
 #include <benchmark/benchmark.h>
 
 #include "common/test_data.hpp"
-#include "signature_slam/features.hpp"
-#include "signature_slam/pcd_io.hpp"
-#include "signature_slam/sampler.hpp"
+#include "signature_slam/features/features.hpp"
+#include "signature_slam/io/pcd_io.hpp"
+#include "signature_slam/sampler/sampler.hpp"
 
 namespace signature_slam {
 namespace {

@@ -2,7 +2,7 @@
 // Simulator::next (odometry, ray casting, noise) per iteration, for both layouts and two sizes.
 #include <benchmark/benchmark.h>
 
-#include "signature_slam/simulator.hpp"
+#include "signature_slam/sim/simulator.hpp"
 
 namespace {
 

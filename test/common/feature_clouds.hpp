@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 #include <array>
 
-#include "signature_slam/features.hpp"
+#include "signature_slam/features/features.hpp"
 
 namespace signature_slam::test {
 

@@ -5,8 +5,8 @@
 #include <Eigen/Geometry>
 #include <random>
 
-#include "signature_slam/landmark.hpp"
-#include "signature_slam/types.hpp"
+#include "signature_slam/common/types.hpp"
+#include "signature_slam/matching/landmark.hpp"
 
 namespace signature_slam::test {
 

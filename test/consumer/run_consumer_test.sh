@@ -11,4 +11,5 @@ rm -rf "$build"
 cmake -S "$here" -B "$build" -DCMAKE_PREFIX_PATH="$devel" -DCMAKE_BUILD_TYPE=Release \
   -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3
 cmake --build "$build" -j 2
-"$build/consumer"
+"$build/consumer_core"
+"$build/consumer_sim"

@@ -7,7 +7,7 @@
 #include <Eigen/Geometry>
 #include <string>
 
-#include "signature_slam/types.hpp"
+#include "signature_slam/common/types.hpp"
 
 namespace signature_slam::ros_glue {
 

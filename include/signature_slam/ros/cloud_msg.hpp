@@ -6,7 +6,7 @@
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 
-#include "signature_slam/types.hpp"
+#include "signature_slam/common/types.hpp"
 
 namespace signature_slam::ros_glue {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "signature_slam/landmark.hpp"
-#include "signature_slam/pipeline.hpp"
+#include "signature_slam/matching/landmark.hpp"
+#include "signature_slam/pipeline/pipeline.hpp"
 
 namespace signature_slam::ros_glue {
 

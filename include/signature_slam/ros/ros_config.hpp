@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "signature_slam/config.hpp"
+#include "signature_slam/common/config.hpp"
 
 namespace signature_slam::ros_glue {
 

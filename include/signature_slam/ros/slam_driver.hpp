@@ -1,7 +1,7 @@
 // What the node and process_bag share: looks up the odometry and the camera extrinsics for each
 // cloud in a tf buffer, makes the pipeline at the first frame whose extrinsics are known, runs it,
-// and keeps the trajectory, the odometry's dead reckoning, the per-frame statistics and, for
-// clouds with ground-truth labels (simulated bags), the association scores. No algorithm here.
+// and keeps the trajectory, the odometry's dead reckoning and the per-frame statistics. No
+// algorithm here.
 #pragma once
 
 #include <tf2/buffer_core.h>
@@ -10,10 +10,9 @@
 #include <optional>
 #include <string>
 
-#include "signature_slam/association_evaluation.hpp"
-#include "signature_slam/pipeline.hpp"
-#include "signature_slam/run_statistics.hpp"
-#include "signature_slam/trajectory_io.hpp"
+#include "signature_slam/io/trajectory_io.hpp"
+#include "signature_slam/pipeline/pipeline.hpp"
+#include "signature_slam/pipeline/run_statistics.hpp"
 
 namespace signature_slam::ros_glue {
 
@@ -40,8 +39,6 @@ class SlamDriver {
   const Trajectory& trajectory() const { return trajectory_; }
   /// T_odom_base of each processed frame (identity without odometry): dead reckoning.
   const Trajectory& odometry() const { return odometry_; }
-  /// Null unless some processed cloud had labels.
-  const AssociationScores* association() const { return scored_ ? &scorer_.scores() : nullptr; }
   const RunStatistics& statistics() const { return statistics_; }
   const FrameNames& names() const { return names_; }
   std::size_t skipped() const { return skipped_; }
@@ -54,8 +51,6 @@ class SlamDriver {
   Trajectory trajectory_;
   Trajectory odometry_;
   RunStatistics statistics_;
-  AssociationScorer scorer_;
-  bool scored_ = false;
   std::size_t skipped_ = 0;
 };
 

@@ -1,0 +1,183 @@
+// Features: a Kinect cloud becomes one frame's observations x_n = (s_n, c_n, a_n)
+// (thesis 4.1, Algorithm 2 lines 2-3, Figure 10; MODEL.md section 1). No PCL in this header.
+//
+// Stages, in order (each one only reduces the set of points):
+//  1. range crop on the depth z (sensor frame) and removal of non-finite points: NaN (invalid
+//     depth) and +-inf coordinates are both dropped, never propagated;
+//  2. voxel grid: one point per occupied voxel of edge `leaf`, at the centroid of its raw points,
+//     with their mean colour (same grid, same order as pcl::VoxelGrid);
+//  3. statistical outlier removal (optional, pcl::StatisticalOutlierRemoval);
+//  4. removal of up to `plane_count` dominant planes (optional, RANSAC, pcl::SACSegmentation with
+//     its fixed internal seed, so deterministic; the floor, walls, a table top), except the
+//     inliers higher than `plane_contact_height` above their plane that touch (within 1.5 leaves)
+//     a point no plane took that stands more than 2 `plane_distance` off the planes: the bottom
+//     of an object standing on the plane;
+//  5. one radius search per point (radius `fpfh_radius`, on a uniform grid) shared by
+//  6. surface normals (PCA of the neighbours within `normal_radius`, flipped towards the sensor);
+//     a point with fewer than 3 such neighbours has no normal and is dropped ("isolated");
+//  7. FPFH (Rusu 2009, the exact arithmetic of pcl::FPFHEstimation: 3 x 11 bins, 1/d^2 weights);
+//  8. the angular scalar a (below) and the colour signature c (below);
+//  9. positions pushed through T_map_sensor into the map frame.
+// Observations::voxel holds each row's index in the voxel grid of stage 2 (before the filters);
+// FeatureResult::point_of_raw maps every input point to its row (-1: dropped at some stage).
+//
+// Angular scalar (the exact definition). The FPFH of a point is three 11-bin sub-histograms
+// H_f (f = alpha, phi, theta), each summing to 100. On an ideal plane every pair feature is 0, so
+// the FPFH of a plane puts all of each sub-histogram's mass in the central bin 5. Then
+//     a = (1/3) sum_f  W1(H_f / 100, delta_5) / 5  =  (1/1500) sum_f sum_b H_f[b] |b - 5|,
+// the mean 1-D earth mover's distance (in bins) of the sub-histograms to the plane's, scaled to
+// [0, 1]. a = 0 on a plane, grows with the bending of the surface, and depends on nothing but the
+// point's neighbourhood (FPFH is invariant to rigid motions; no frame statistics enter).
+//
+// Colour signature. Each voxel's mean colour goes into one of kColourBins = 9 bins chosen so
+// that a change of illumination intensity moves few points (hue and saturation do not change
+// when r, g, b are scaled together):
+//     v = max(r,g,b)/255, s = (max - min)/max;
+//     bin 0 black  if v < 0.2;   otherwise if s < 0.2: bin 1 grey if v < 0.75, else bin 2 white;
+//     otherwise the hue sector centred on red, yellow, green, cyan, blue, magenta
+//     (hue h in degrees: bin 3 + floor(((h + 30) mod 360) / 60)), i.e. bins 3..8.
+// c_n counts the bins of the colour_k nearest output points of n (n itself included, ties by
+// row), so each row of Observations::colour_counts sums to colour_k.
+// A cloud without colour gives colour_counts of 0 x 0 and colour_k = 0: the sampler then leaves
+// the colour term out of the likelihood (FeatureResult::colour is false).
+//
+// Bad input. A malformed RawCloud (xyz not 3 per point, rgb or labels of the wrong length,
+// width x height not the point count) or a non-finite T_map_sensor throws std::invalid_argument
+// naming the problem. A cloud that leaves no usable point (empty, all NaN, all out of range, a
+// cloud smaller than one neighbourhood, fewer output points than colour_k) gives an empty result
+// (0 observations, every point_of_raw = -1) with `empty_reason` saying why; the pipeline skips it.
+// A bad configuration (leaf <= 0, ...) throws ConfigError from the constructor.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "signature_slam/common/config.hpp"
+#include "signature_slam/common/types.hpp"
+
+namespace signature_slam {
+
+/// Number of colour bins V (black, grey, white, 6 hue sectors; see the header comment).
+constexpr int kColourBins = 9;
+
+/// The colour bin (0..kColourBins-1) of one colour, as defined in the header comment.
+int colour_bin(std::uint8_t r, std::uint8_t g, std::uint8_t b);
+
+struct FeaturesConfig {
+  static constexpr const char* kSection = "features";
+  double min_depth = 0.3;        // m, points with sensor z below are dropped
+  double max_depth = 8.0;        // m, points with sensor z above are dropped
+  double leaf = 0.03;            // m, voxel grid edge
+  bool outlier_removal = false;  // switch, statistical outlier removal after the voxel grid
+  int outlier_mean_k = 20;       // points, neighbours of the mean-distance statistic
+  double outlier_stddev = 1.0;   // standard deviations, mean-distance rejection threshold
+  bool plane_removal = true;     // switch, remove dominant planes with RANSAC
+  int plane_count = 3;           // planes, at most this many removed, largest first (floor, walls)
+  double plane_distance = 0.02;  // m, RANSAC inlier distance to the plane
+  int plane_iterations = 200;    // iterations, RANSAC per plane
+  int plane_min_points = 500;    // points, a smaller plane is kept (and stops the removal)
+  // m, plane inliers farther than this from their plane that touch an object point stay: the
+  // bases of objects standing on the table. Mean mOSD ARI / homogeneity (seeds 1-4,
+  // BENCHMARKS.md): 0.545 / 0.897 at 5 mm, 0.507 / 0.853 off. >= plane_distance: off.
+  double plane_contact_height = 0.005;
+  double normal_radius = 0.075;  // m, neighbourhood of the normal PCA
+  double fpfh_radius = 0.10;     // m, neighbourhood of SPFH and of the FPFH weighting
+  int colour_k = 10;             // points, neighbours per colour signature (self included)
+  int threads = 2;               // threads, OpenMP threads of the neighbour and FPFH stages
+
+  void validate() const {
+    require(min_depth >= 0.0, "features/min_depth", "must be >= 0");
+    require(max_depth > min_depth, "features/max_depth", "must be > features/min_depth");
+    require(leaf > 0.0 && std::isfinite(leaf), "features/leaf", "must be > 0 and finite");
+    require(outlier_mean_k >= 1, "features/outlier_mean_k", "must be >= 1");
+    require(outlier_stddev > 0.0, "features/outlier_stddev", "must be > 0");
+    require(plane_count >= 0, "features/plane_count", "must be >= 0");
+    require(plane_distance > 0.0, "features/plane_distance", "must be > 0");
+    require(plane_iterations >= 1, "features/plane_iterations", "must be >= 1");
+    require(plane_min_points >= 3, "features/plane_min_points", "must be >= 3");
+    require(plane_contact_height >= 0.0, "features/plane_contact_height", "must be >= 0");
+    require(normal_radius > 0.0, "features/normal_radius", "must be > 0");
+    require(fpfh_radius >= normal_radius && std::isfinite(fpfh_radius), "features/fpfh_radius",
+            "must be finite and >= features/normal_radius (one search serves both)");
+    require(fpfh_radius <= 1000.0 * leaf, "features/fpfh_radius", "must be <= 1000 leaves");
+    require(colour_k >= 1, "features/colour_k", "must be >= 1");
+    require(threads >= 1, "features/threads", "must be >= 1");
+  }
+
+  template <class V>
+  void visit(V&& v) {
+    v("min_depth", min_depth);
+    v("max_depth", max_depth);
+    v("leaf", leaf);
+    v("outlier_removal", outlier_removal);
+    v("outlier_mean_k", outlier_mean_k);
+    v("outlier_stddev", outlier_stddev);
+    v("plane_removal", plane_removal);
+    v("plane_count", plane_count);
+    v("plane_distance", plane_distance);
+    v("plane_iterations", plane_iterations);
+    v("plane_min_points", plane_min_points);
+    v("plane_contact_height", plane_contact_height);
+    v("normal_radius", normal_radius);
+    v("fpfh_radius", fpfh_radius);
+    v("colour_k", colour_k);
+    v("threads", threads);
+  }
+};
+
+/// How many points each stage kept.
+struct FeatureCounts {
+  std::size_t input_points = 0;          // points of the raw cloud (NaN included)
+  std::size_t finite_points = 0;         // points with three finite coordinates
+  std::size_t in_range_points = 0;       // finite points within [min_depth, max_depth]
+  std::size_t voxels = 0;                // points after the voxel grid
+  std::size_t outliers_removed = 0;      // voxel points removed as statistical outliers
+  std::size_t plane_points_removed = 0;  // voxel points removed as plane inliers
+  std::size_t planes_removed = 0;        // planes removed
+  std::size_t plane_contacts_kept = 0;   // plane inliers kept as object bases (not in the above)
+  std::size_t isolated_removed = 0;      // voxel points without a normal or an FPFH
+  std::size_t output_points = 0;         // rows of the observations
+};
+
+/// Milliseconds spent per stage (steady clock).
+struct StageTimes {
+  double crop = 0.0;        // ms, range crop and non-finite removal
+  double voxel = 0.0;       // ms, voxel grid
+  double outliers = 0.0;    // ms, statistical outlier removal
+  double planes = 0.0;      // ms, RANSAC plane removal
+  double neighbours = 0.0;  // ms, the shared radius search
+  double normals = 0.0;     // ms, normal PCA
+  double fpfh = 0.0;        // ms, SPFH, FPFH and the angular scalar
+  double colour = 0.0;      // ms, colour signatures
+  double total = 0.0;       // ms, the whole extract() call
+};
+
+struct FeatureResult {
+  Observations obs;  // the frame's observations (map frame)
+  std::vector<std::int32_t>
+      point_of_raw;               // per input point: row of obs it went into, -1 if dropped
+  std::vector<std::uint8_t> rgb;  // 0-255, mean colour of each row's voxel, 3 per row
+  FeatureCounts counts;           // points kept by each stage
+  StageTimes ms;                  // ms per stage and total
+  bool colour = false;            // the cloud had colour and c was computed
+  std::string empty_reason;       // why obs is empty ("" when it is not)
+};
+
+class FeatureExtractor {
+ public:
+  /// Validates `config` (ConfigError naming the field).
+  explicit FeatureExtractor(const FeaturesConfig& config);
+
+  /// Runs the stages on one sensor-frame cloud; output positions are T_map_sensor * p.
+  FeatureResult extract(const RawCloud& cloud, const Eigen::Isometry3d& T_map_sensor) const;
+
+  const FeaturesConfig& config() const { return config_; }
+
+ private:
+  FeaturesConfig config_;
+};
+
+}  // namespace signature_slam

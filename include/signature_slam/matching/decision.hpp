@@ -1,0 +1,141 @@
+// The decision layer (thesis 4.4, Algorithm 2 lines 5-12; MODEL.md section 6): matches the
+// clusters of a frame to stored landmarks or makes them new landmarks.
+//
+// Per frame:
+//  1. Candidates of cluster i: the landmarks whose mean lies within `search_radius` of the
+//     cluster's mean, fetched by an R*Tree query of the map (never a scan of the whole map).
+//  2. For each candidate the divergence vector d (divergence.hpp, observation against landmark)
+//     and the combined score  s = sum over enabled k of weight_k * d_k / max_k : each divergence
+//     in units of its threshold, so s <= sum of enabled weights for every candidate that passes.
+//     A pair passes when every enabled d_k <= max_k.
+//  3. Matching: passing pairs are taken in increasing score (ties: cluster index, then landmark
+//     id); a pair is accepted when neither its cluster nor its landmark is taken. So each cluster
+//     gets its best-scoring available candidate and a landmark matches at most one cluster per
+//     frame. A cluster whose passing candidates were all taken by other clusters of the frame is
+//     *absorbed* by its best one: a second piece of an object already matched (the sampler split
+//     it), so it neither changes the landmark nor becomes a new one. A cluster without a passing
+//     pair becomes a new landmark (ids in cluster order).
+//  4. Update of a matched landmark (a decayed merge of sufficient statistics): the landmark counts
+//     as w_l = merge_decay * weight points with its moments, the cluster as n_points points with
+//     its own; with a = w_l / W, b = n_points / W, W = w_l + n_points:
+//        mean = a m_l + b m_o,   cov = a (S_l + e_l e_l^T) + b (S_o + e_o e_o^T), e = m - mean
+//        p = a p_l + b p_o,      1 / lambda = a / lambda_l + b / lambda_o  (mean angles merge)
+//        weight = W,  observations + 1,  last_seen = max(last_seen, stamp)
+//     i.e. the pooled count, mean, scatter, colour and angle sums of both sides. merge_decay < 1
+//     bounds the weight by n / (1 - merge_decay), so a landmark keeps following slow change.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "signature_slam/common/config.hpp"
+#include "signature_slam/common/types.hpp"
+#include "signature_slam/matching/divergence.hpp"
+#include "signature_slam/matching/map_store.hpp"
+
+namespace signature_slam {
+
+struct DecisionConfig {
+  static constexpr const char* kSection = "decision";
+
+  // Gating: a landmark farther than this from the cluster mean is never a candidate.
+  // Wide enough for the drift of a partly seen object's mean between views plus the pose error
+  // before a loop closes: on the simulated room both reach 0.3-0.5 m at the first revisit
+  // (BENCHMARKS.md), and a tighter gate makes a duplicate instead of closing the loop.
+  double search_radius = 0.8;  // m, about 27 voxels of the default 3 cm grid
+  // Per-divergence thresholds and their switches (a candidate must pass every enabled one).
+  bool use_gaussian_kl = true;  // switch
+  // nats, KL(N_o || N_l): a whole object against a half view. Clusters that hold whole objects
+  // (sampler/q0 4) differ more in shape between views: in loop.test's second lap a 663-point view
+  // of a mapped object 5 cm from its landmark had 20.1, and 20 made it a duplicate.
+  double max_gaussian_kl = 25.0;
+  bool use_gaussian_w2 = true;      // switch
+  double max_gaussian_w2 = 0.5;     // m, W2(N_o, N_l); pose error plus a half-seen object's drift
+  bool use_exponential_kl = true;   // switch
+  double max_exponential_kl = 1.5;  // nats; lambda ratio about 3.9 at the limit
+  bool use_exponential_h2 = true;   // switch
+  double max_exponential_h2 = 0.4;  // dimensionless in (0, 1]; lambda ratio 9 at the limit
+  bool use_categorical_kl = true;   // switch; ignored for frames without colour
+  double max_categorical_kl = 0.5;  // nats, KL(Cat_o || Cat_l)
+  // Weights of the combined score (enabled divergences only, each in units of its threshold).
+  double weight_gaussian_kl = 1.0;     // dimensionless, >= 0
+  double weight_gaussian_w2 = 1.0;     // dimensionless, >= 0
+  double weight_exponential_kl = 0.5;  // dimensionless, >= 0
+  double weight_exponential_h2 = 0.5;  // dimensionless, >= 0
+  double weight_categorical_kl = 1.0;  // dimensionless, >= 0
+  // Signature update of a matched landmark.
+  double merge_decay = 0.9;  // dimensionless in (0, 1], factor on the stored weight per match
+  // Regularisation of the Gaussian divergences.
+  double covariance_floor = kCovarianceFloor;  // m^2, floor on covariance eigenvalues, > 0
+
+  void validate() const;
+
+  template <class V>
+  void visit(V&& v) {
+    v("search_radius", search_radius);
+    v("use_gaussian_kl", use_gaussian_kl);
+    v("max_gaussian_kl", max_gaussian_kl);
+    v("use_gaussian_w2", use_gaussian_w2);
+    v("max_gaussian_w2", max_gaussian_w2);
+    v("use_exponential_kl", use_exponential_kl);
+    v("max_exponential_kl", max_exponential_kl);
+    v("use_exponential_h2", use_exponential_h2);
+    v("max_exponential_h2", max_exponential_h2);
+    v("use_categorical_kl", use_categorical_kl);
+    v("max_categorical_kl", max_categorical_kl);
+    v("weight_gaussian_kl", weight_gaussian_kl);
+    v("weight_gaussian_w2", weight_gaussian_w2);
+    v("weight_exponential_kl", weight_exponential_kl);
+    v("weight_exponential_h2", weight_exponential_h2);
+    v("weight_categorical_kl", weight_categorical_kl);
+    v("merge_decay", merge_decay);
+    v("covariance_floor", covariance_floor);
+  }
+};
+
+/// The decision for one cluster of a frame, in the order of the input clusters.
+struct ClusterDecision {
+  std::uint64_t landmark_id = 0;  // the matched landmark, or the new one made from the cluster
+  bool is_new = false;            // true: no candidate passed; a landmark was created
+  // The divergences and score against `compared_id`: the matched landmark, or for a new landmark
+  // the lowest-score landmark within the radius that was rejected (0 and zeros: there was none).
+  DivergenceVector divergences;
+  double score = 0.0;  // dimensionless, combined score (see above)
+  std::uint64_t compared_id = 0;
+  std::size_t candidates = 0;  // landmarks within the search radius
+  // true: passed only against landmarks other clusters of the frame took; `landmark_id` is the
+  // best of them, left unchanged, and the cluster is no measurement for the filter.
+  bool absorbed = false;
+};
+
+class DecisionLayer {
+ public:
+  /// Validates `config`; the map must outlive the layer.
+  DecisionLayer(const DecisionConfig& config, MapStore& map);
+
+  /// Matches the clusters of one frame (stamp in ns), updates matched landmarks and adds new
+  /// ones. Throws std::invalid_argument naming the cluster when one is not a valid signature
+  /// (n_points 0, non-finite values, covariance not PSD, probabilities not summing to 1,
+  /// lambda <= 0, or colour bins differing from the map's); the map is then left unchanged.
+  std::vector<ClusterDecision> process(const std::vector<ClusterSummary>& clusters, StampNs stamp);
+
+  /// The combined score of a divergence vector under this layer's config.
+  double score(const DivergenceVector& d) const;
+  /// Whether a divergence vector passes every enabled threshold.
+  bool passes(const DivergenceVector& d) const;
+
+  const DecisionConfig& config() const { return config_; }
+
+ private:
+  DecisionConfig config_;
+  MapStore& map_;
+};
+
+/// The landmark a cluster would become (weight n_points, one observation, seen at `stamp`).
+Landmark landmark_from_cluster(const ClusterSummary& cluster, StampNs stamp);
+
+/// The decayed merge of step 4 above: `landmark` updated with `cluster` seen at `stamp`.
+Landmark merge_observation(const Landmark& landmark, const ClusterSummary& cluster, StampNs stamp,
+                           double merge_decay);
+
+}  // namespace signature_slam

@@ -1,0 +1,129 @@
+// The stages of FeatureExtractor (features.hpp), callable one by one so that tests can check
+// each against PCL on real data and against closed forms. No PCL in this header.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "signature_slam/common/types.hpp"
+
+namespace signature_slam::features {
+
+/// Row-major N x 3 single-precision points or normals (sensor frame).
+using PointsF = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;
+/// Row-major N x 33 FPFH signatures (three 11-bin sub-histograms, each summing to 100).
+using Fpfh = Eigen::Matrix<float, Eigen::Dynamic, 33, Eigen::RowMajor>;
+constexpr int kFpfhBins = 11;  // bins per FPFH sub-histogram (PCL's FPFHSignature33)
+
+/// Indices of the raw points with finite coordinates and sensor depth z in [min_depth, max_depth].
+/// `finite` receives the number of finite points.
+std::vector<std::uint32_t> crop(const RawCloud& cloud, double min_depth, double max_depth,
+                                std::size_t& finite);
+
+struct VoxelGrid {
+  PointsF points;                    // m, sensor frame, centroid of each occupied voxel
+  std::vector<std::uint8_t> rgb;     // 0-255, mean colour, 3 per voxel (empty without colour)
+  std::vector<std::int32_t> of_raw;  // per raw point: its voxel, -1 if not in `indices`
+};
+
+/// One point per occupied voxel of edge `leaf` (m) of the raw points `indices`, in the order of
+/// pcl::VoxelGrid: voxels sorted by (i - i_min) + nx ((j - j_min) + ny (k - k_min)). The result
+/// does not depend on `threads`.
+VoxelGrid voxel_downsample(const RawCloud& cloud, const std::vector<std::uint32_t>& indices,
+                           double leaf, int threads = 1);
+
+/// Statistical outlier removal (pcl::StatisticalOutlierRemoval, mean distance to `mean_k`
+/// neighbours beyond mean + stddev * sigma) among the points with keep[p]; clears their keep.
+/// Returns the number removed.
+std::size_t remove_outliers(const PointsF& points, std::vector<std::uint8_t>& keep, int mean_k,
+                            double stddev);
+
+/// Removes up to `count` dominant planes, largest first, among the points with keep[p]
+/// (pcl::SACSegmentation, RANSAC, its fixed seed): inliers within `distance` (m); stops at a plane
+/// of fewer than `min_points` inliers. Returns the planes removed, as (n, d) with |n| = 1 and
+/// n . p + d the signed distance (m) of p; `removed` gets their points.
+std::vector<Eigen::Vector4f> remove_planes(const PointsF& points, std::vector<std::uint8_t>& keep,
+                                           int count, double distance, int iterations,
+                                           int min_points, std::size_t& removed);
+
+/// Gives back the plane points that touch an object (features.hpp, stage 4): a point that
+/// remove_planes took (keep_before set, keep cleared) is kept again when it lies farther than
+/// `min_height` (m) from every plane of `planes` and within `radius` (m) of a point that no plane
+/// took and that stands more than 2 `distance` (m, the inlier distance remove_planes used) off
+/// every plane: an object, not the noise of a far plane. One pass: a point given back does not
+/// give back others. Returns the number of points given back.
+std::size_t restore_plane_contacts(const PointsF& points,
+                                   const std::vector<Eigen::Vector4f>& planes,
+                                   const std::vector<std::uint8_t>& keep_before,
+                                   std::vector<std::uint8_t>& keep, double distance,
+                                   double min_height, double radius);
+
+/// Radius neighbourhoods: the neighbours of point p (itself included, at distance 0) are
+/// index[begin[p] .. end[p]) with squared distances sq_dist at the same positions.
+struct Neighbourhoods {
+  std::vector<std::uint32_t> begin, end;
+  std::vector<std::uint32_t> index;
+  std::vector<float> sq_dist;  // m^2
+  std::size_t size(std::size_t p) const { return end[p] - begin[p]; }
+};
+
+/// A uniform grid of cubic cells over a point set, for exact radius and k-nearest searches.
+class PointGrid {
+ public:
+  /// `cell` (m) > 0; the grid keeps a reference to `points`, which must outlive it.
+  PointGrid(const PointsF& points, float cell);
+
+  /// All points within `radius` <= cell of every point (distance <= radius), on `threads`.
+  Neighbourhoods radius_neighbours(float radius, int threads) const;
+
+  /// The k points nearest to point p among those with usable[q] != 0 (ties by index), nearest
+  /// first. Exact; returns fewer only when fewer are usable.
+  std::vector<std::uint32_t> k_nearest(std::uint32_t p, int k,
+                                       const std::vector<std::uint8_t>& usable) const;
+
+ private:
+  std::array<std::int64_t, 3> cell_of(std::uint32_t p) const;
+  std::uint64_t key(const std::array<std::int64_t, 3>& c) const;
+  // Points of the cells (c0 .. c0 + span, c1, c2) along the x row, as a range of order_.
+  std::pair<std::size_t, std::size_t> row(std::int64_t c0, std::int64_t span, std::int64_t c1,
+                                          std::int64_t c2) const;
+
+  const PointsF& points_;
+  float inv_cell_;
+  float cell_;
+  std::array<std::int64_t, 3> min_{}, dims_{};
+  std::vector<std::uint32_t> order_;  // point indices sorted by cell key
+  std::vector<std::uint64_t> keys_;   // cell key of order_[i]
+  PointsF sorted_;                    // m, the coordinates of order_[i], contiguous
+};
+
+/// PCA normals from the neighbours within `normal_radius` (a subset of `nb`), flipped so that
+/// n . (viewpoint - p) >= 0 with the viewpoint at the sensor origin. valid[p] = 0 (normal NaN)
+/// when fewer than 3 points are in the neighbourhood, as pcl::NormalEstimation.
+PointsF estimate_normals(const PointsF& points, const Neighbourhoods& nb, float normal_radius,
+                         std::vector<std::uint8_t>& valid, int threads);
+
+/// The Darboux pair features (f1 = theta, f2 = alpha, f3 = phi) of pcl::computePairFeatures
+/// (theta through an atan2 accurate to ~1e-6 rad instead of std::atan2).
+/// Returns false (features 0) for coincident points or a pair direction parallel to the normal.
+bool pair_features(const Eigen::Vector3f& p1, const Eigen::Vector3f& n1, const Eigen::Vector3f& p2,
+                   const Eigen::Vector3f& n2, float& f1, float& f2, float& f3);
+
+/// FPFH of every point with valid[p] over the neighbourhoods `nb`, using only neighbours with
+/// valid normals (pcl::FPFHEstimation arithmetic). Points whose FPFH is undefined (no valid
+/// neighbour) get valid[p] = 0 and a zero row.
+Fpfh compute_fpfh(const PointsF& points, const PointsF& normals, const Neighbourhoods& nb,
+                  std::vector<std::uint8_t>& valid, int threads);
+
+/// The angular scalar a of one FPFH row (features.hpp): 0 for a plane, in [0, 1].
+double angle_scalar(const float* fpfh_row);
+
+/// Colour counts (N x kColourBins) of the k nearest usable points of every usable point; rows of
+/// unusable points are 0. `rgb` holds 3 bytes per point.
+ColourCounts colour_signatures(const PointGrid& grid, const Neighbourhoods& nb,
+                               const std::vector<std::uint8_t>& rgb,
+                               const std::vector<std::uint8_t>& usable, int k, int threads);
+
+}  // namespace signature_slam::features

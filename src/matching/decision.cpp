@@ -1,0 +1,153 @@
+// The decision layer: candidates from the map's R*Tree, divergence gating, greedy one-to-one
+// matching by score, merge or creation (decision.hpp; MODEL.md section 6).
+#include "signature_slam/matching/decision.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace signature_slam {
+
+void DecisionConfig::validate() const {
+  const auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
+  const auto weight = [](double x) { return std::isfinite(x) && x >= 0.0; };
+  require(positive(search_radius), "decision/search_radius", "must be finite and > 0");
+  require(positive(max_gaussian_kl), "decision/max_gaussian_kl", "must be finite and > 0");
+  require(positive(max_gaussian_w2), "decision/max_gaussian_w2", "must be finite and > 0");
+  require(positive(max_exponential_kl), "decision/max_exponential_kl", "must be finite and > 0");
+  require(positive(max_exponential_h2) && max_exponential_h2 <= 1.0, "decision/max_exponential_h2",
+          "must be in (0, 1]");
+  require(positive(max_categorical_kl), "decision/max_categorical_kl", "must be finite and > 0");
+  require(weight(weight_gaussian_kl), "decision/weight_gaussian_kl", "must be finite and >= 0");
+  require(weight(weight_gaussian_w2), "decision/weight_gaussian_w2", "must be finite and >= 0");
+  require(weight(weight_exponential_kl), "decision/weight_exponential_kl",
+          "must be finite and >= 0");
+  require(weight(weight_exponential_h2), "decision/weight_exponential_h2",
+          "must be finite and >= 0");
+  require(weight(weight_categorical_kl), "decision/weight_categorical_kl",
+          "must be finite and >= 0");
+  require(positive(merge_decay) && merge_decay <= 1.0, "decision/merge_decay", "must be in (0, 1]");
+  require(positive(covariance_floor), "decision/covariance_floor", "must be finite and > 0");
+}
+
+DecisionLayer::DecisionLayer(const DecisionConfig& config, MapStore& map)
+    : config_(config), map_(map) {
+  config_.validate();
+}
+
+double DecisionLayer::score(const DivergenceVector& d) const {
+  const DecisionConfig& c = config_;
+  double s = 0.0;
+  if (c.use_gaussian_kl) s += c.weight_gaussian_kl * d.gaussian_kl / c.max_gaussian_kl;
+  if (c.use_gaussian_w2) s += c.weight_gaussian_w2 * d.gaussian_w2 / c.max_gaussian_w2;
+  if (c.use_exponential_kl) s += c.weight_exponential_kl * d.exponential_kl / c.max_exponential_kl;
+  if (c.use_exponential_h2) s += c.weight_exponential_h2 * d.exponential_h2 / c.max_exponential_h2;
+  if (c.use_categorical_kl) s += c.weight_categorical_kl * d.categorical_kl / c.max_categorical_kl;
+  return s;
+}
+
+bool DecisionLayer::passes(const DivergenceVector& d) const {
+  const DecisionConfig& c = config_;
+  return (!c.use_gaussian_kl || d.gaussian_kl <= c.max_gaussian_kl) &&
+         (!c.use_gaussian_w2 || d.gaussian_w2 <= c.max_gaussian_w2) &&
+         (!c.use_exponential_kl || d.exponential_kl <= c.max_exponential_kl) &&
+         (!c.use_exponential_h2 || d.exponential_h2 <= c.max_exponential_h2) &&
+         (!c.use_categorical_kl || d.categorical_kl <= c.max_categorical_kl);
+}
+
+namespace {
+
+struct Pair {
+  DivergenceVector divergences;
+  double score;
+  std::size_t cluster;
+  std::size_t candidate;  // index into that cluster's candidate list
+};
+
+void check_cluster(const ClusterSummary& c, std::size_t i, int colour_bins) {
+  const std::string where = "cluster " + std::to_string(i) + ": ";
+  if (c.n_points == 0) throw std::invalid_argument(where + "n_points is 0");
+  const std::string problem = landmark_problem(landmark_from_cluster(c, 0));
+  if (!problem.empty()) throw std::invalid_argument(where + problem);
+  if (colour_bins >= 0 && c.colour_probs.size() != colour_bins) {
+    throw std::invalid_argument(where + std::to_string(c.colour_probs.size()) +
+                                " colour bins, the map has " + std::to_string(colour_bins));
+  }
+}
+
+SignatureView view_of(const ClusterSummary& c) {
+  return {c.mu, c.sigma, c.colour_probs, c.lambda};
+}
+
+// Steps 1-2 for cluster i: its candidates (landmark means within the radius), the lowest-score
+// pair reported for it, and the pairs that pass every enabled threshold.
+std::vector<Landmark> evaluate(const DecisionLayer& layer, MapStore& map, const ClusterSummary& c,
+                               std::size_t i, ClusterDecision& out, std::vector<Pair>& pairs) {
+  const DecisionConfig& cfg = layer.config();
+  std::vector<Landmark> near = map.query_box(c.mu, cfg.search_radius);
+  near.erase(std::remove_if(near.begin(), near.end(),
+                            [&](const Landmark& lm) {
+                              return (lm.mean.cast<double>() - c.mu).norm() > cfg.search_radius;
+                            }),
+             near.end());
+  out.candidates = near.size();
+  for (std::size_t k = 0; k < near.size(); ++k) {
+    const DivergenceVector d = divergences(view_of(c), near[k].view(), cfg.covariance_floor);
+    const double s = layer.score(d);
+    if (k == 0 || s < out.score) out = {0, true, d, s, near[k].id, near.size()};
+    if (layer.passes(d)) pairs.push_back({d, s, i, k});
+  }
+  return near;
+}
+
+}  // namespace
+
+std::vector<ClusterDecision> DecisionLayer::process(const std::vector<ClusterSummary>& clusters,
+                                                    StampNs stamp) {
+  int colour_bins = map_.colour_bins();
+  for (std::size_t i = 0; i < clusters.size(); ++i) {
+    check_cluster(clusters[i], i, colour_bins);
+    colour_bins = static_cast<int>(clusters[i].colour_probs.size());
+  }
+  std::vector<ClusterDecision> out(clusters.size());
+  std::vector<std::vector<Landmark>> candidates(clusters.size());
+  std::vector<Pair> pairs;
+  for (std::size_t i = 0; i < clusters.size(); ++i) {
+    candidates[i] = evaluate(*this, map_, clusters[i], i, out[i], pairs);
+  }
+  // Step 3: passing pairs by increasing score; ties by cluster index, then landmark id.
+  std::sort(pairs.begin(), pairs.end(), [&](const Pair& x, const Pair& y) {
+    if (x.score != y.score) return x.score < y.score;
+    if (x.cluster != y.cluster) return x.cluster < y.cluster;
+    return candidates[x.cluster][x.candidate].id < candidates[y.cluster][y.candidate].id;
+  });
+  std::vector<bool> cluster_taken(clusters.size(), false);
+  std::vector<std::uint64_t> landmarks_taken;
+  std::vector<const Pair*> absorbing(clusters.size(), nullptr);  // best pair to a taken landmark
+  for (const Pair& p : pairs) {
+    const Landmark& lm = candidates[p.cluster][p.candidate];
+    if (cluster_taken[p.cluster]) continue;
+    if (std::find(landmarks_taken.begin(), landmarks_taken.end(), lm.id) != landmarks_taken.end()) {
+      if (absorbing[p.cluster] == nullptr) absorbing[p.cluster] = &p;
+      continue;
+    }
+    cluster_taken[p.cluster] = true;
+    landmarks_taken.push_back(lm.id);
+    out[p.cluster] = {lm.id, false, p.divergences, p.score, lm.id, candidates[p.cluster].size()};
+    map_.update(merge_observation(lm, clusters[p.cluster], stamp, config_.merge_decay));  // step 4
+  }
+  for (std::size_t i = 0; i < clusters.size(); ++i) {
+    if (cluster_taken[i]) continue;
+    if (const Pair* p = absorbing[i]) {
+      const std::uint64_t id = candidates[i][p->candidate].id;
+      out[i] = {id, false, p->divergences, p->score, id, candidates[i].size(), true};
+      continue;
+    }
+    out[i].is_new = true;
+    out[i].landmark_id = map_.add(landmark_from_cluster(clusters[i], stamp));
+  }
+  return out;
+}
+
+}  // namespace signature_slam

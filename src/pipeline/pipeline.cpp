@@ -1,0 +1,184 @@
+#include "signature_slam/pipeline/pipeline.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+
+#include "signature_slam/common/stopwatch.hpp"
+
+namespace signature_slam {
+namespace {
+
+PipelineConfig validated(const PipelineConfig& config) {
+  config.validate();
+  return config;
+}
+
+// Without odometry the base is predicted to stay put, with a per-frame noise large enough to
+// cover the motion between frames.
+EkfConfig motion_model(const PipelineConfig& config) {
+  EkfConfig ekf = config.ekf;
+  if (!config.pipeline.use_odometry) {
+    ekf.odom_trans_floor = config.pipeline.no_odometry_trans;
+    ekf.odom_rot_floor = config.pipeline.no_odometry_rot;
+  }
+  return ekf;
+}
+
+// The cluster as the EKF's measurement: its mean and spread in the camera frame.
+LandmarkMeasurement measurement(const ClusterSummary& cluster, std::uint64_t landmark_id,
+                                const Eigen::Isometry3d& T_map_camera) {
+  const Eigen::Matrix3d R_camera_map = T_map_camera.linear().transpose();
+  LandmarkMeasurement m;
+  m.landmark_id = landmark_id;
+  m.position = T_map_camera.inverse() * cluster.mu;
+  m.covariance = R_camera_map * cluster.sigma * R_camera_map.transpose();
+  m.n_points = cluster.n_points;
+  m.frame = MeasurementFrame::kCamera;
+  return m;
+}
+
+// The variance along a covariance's longest axis (its largest eigenvalue).
+double largest_variance(const Eigen::Matrix3d& sigma) {
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(sigma, Eigen::EigenvaluesOnly)
+      .eigenvalues()
+      .maxCoeff();
+}
+
+// Per observation row: whether a raw point of its voxel lies within `margin` pixels of the border
+// of the organised cloud (all false for an unorganised cloud or margin 0).
+std::vector<bool> rows_at_border(const RawCloud& cloud, const FeatureResult& features, int margin) {
+  std::vector<bool> cut(features.obs.size(), false);
+  const auto m = static_cast<std::uint32_t>(margin);
+  if (cloud.height <= 1 || m == 0 || features.point_of_raw.size() != cloud.size()) return cut;
+  const auto mark = [&](std::uint32_t u, std::uint32_t v) {
+    const std::int32_t row = features.point_of_raw[static_cast<std::size_t>(v) * cloud.width + u];
+    if (row >= 0) cut[static_cast<std::size_t>(row)] = true;
+  };
+  for (std::uint32_t v = 0; v < cloud.height; ++v) {
+    const bool edge_row = v < m || v + m >= cloud.height;
+    for (std::uint32_t u = 0; u < cloud.width; ++u) {
+      if (edge_row || u < m || u + m >= cloud.width) mark(u, v);
+      if (!edge_row && u + 1 == m && cloud.width > 2 * m) u = cloud.width - m - 1;
+    }
+  }
+  return cut;
+}
+
+}  // namespace
+
+Pipeline::Pipeline(const PipelineConfig& config, const Eigen::Isometry3d& T_base_camera,
+                   MapStore map)
+    : config_(validated(config)),
+      rng_(static_cast<Rng::result_type>(config.pipeline.seed)),
+      features_(config.features),
+      sampler_(config.sampler),
+      map_(std::move(map)),
+      decision_(config.decision, map_),
+      ekf_(motion_model(config), T_base_camera) {}
+
+FrameReport Pipeline::process(const RawCloud& cloud, const Eigen::Isometry3d& T_odom_base) {
+  const Stopwatch total;
+  FrameReport report;
+  report.stamp_ns = cloud.stamp_ns;
+
+  Stopwatch watch;
+  predict(T_odom_base, cloud.stamp_ns);  // motion model from the odometry increment
+  report.ms.ekf = watch.ms();
+  const Eigen::Isometry3d T_map_camera = ekf_.T_map_base() * ekf_.T_base_camera();
+
+  watch = Stopwatch();
+  report.features = features_.extract(cloud, T_map_camera);  // Algorithm 2, lines 2-3
+  report.ms.features = watch.ms();
+
+  watch = Stopwatch();
+  FrameResult clustering = sampler_.step(report.features.obs, rng_);  // line 4
+  report.clusters = std::move(clustering.clusters);
+  report.sampler = std::move(clustering.diag);
+  report.ms.sampling = watch.ms();
+
+  watch = Stopwatch();
+  const std::vector<ClusterSummary> mapped = mappable(cloud, report);
+  report.decisions = decision_.process(mapped, cloud.stamp_ns);  // lines 5-12
+  report.ms.decision = watch.ms();
+
+  watch = Stopwatch();
+  correct(report, mapped, T_map_camera);  // the matched and new landmarks update the EKF
+  report.ms.ekf += watch.ms();
+
+  report.T_map_base = ekf_.T_map_base();
+  ++frames_;
+  report.ms.total = total.ms();
+  return report;
+}
+
+void Pipeline::predict(const Eigen::Isometry3d& T_odom_base, StampNs stamp) {
+  const Eigen::Isometry3d odometry =
+      config_.pipeline.use_odometry ? T_odom_base : Eigen::Isometry3d::Identity();
+  const Eigen::Isometry3d T_prev_curr =
+      frames_ == 0 ? Eigen::Isometry3d::Identity() : T_odom_base_.inverse() * odometry;
+  ekf_.predict(T_prev_curr, stamp);
+  T_odom_base_ = odometry;
+}
+
+// The clusters that become landmarks: enough points, compact (not a wall or the floor) and not
+// cut by the image border.
+std::vector<ClusterSummary> Pipeline::mappable(const RawCloud& cloud, FrameReport& report) const {
+  const std::vector<bool> cut =
+      rows_at_border(cloud, report.features, config_.pipeline.border_margin);
+  std::vector<ClusterSummary> out;
+  const auto min_points = static_cast<std::size_t>(config_.pipeline.min_landmark_points);
+  const double max_variance = config_.pipeline.max_landmark_std * config_.pipeline.max_landmark_std;
+  for (std::size_t i = 0; i < report.clusters.size(); ++i) {
+    const ClusterSummary& c = report.clusters[i];
+    if (c.n_points < min_points || largest_variance(c.sigma) > max_variance) continue;
+    if (std::any_of(c.point_indices.begin(), c.point_indices.end(),
+                    [&](std::uint32_t row) { return cut[row]; })) {
+      continue;
+    }
+    report.mapped.push_back(i);
+    out.push_back(c);
+  }
+  return out;
+}
+
+void Pipeline::correct(FrameReport& report, const std::vector<ClusterSummary>& mapped,
+                       const Eigen::Isometry3d& T_map_camera) {
+  // A matched landmark is an update: one the filter does not know yet (of an earlier session)
+  // first enters it at its stored mean. A new landmark enters through the inverse model.
+  // An absorbed cluster (a second piece of a matched landmark) is no measurement.
+  std::vector<LandmarkMeasurement> batch[2];
+  std::vector<std::size_t> index[2];
+  const double s = config_.pipeline.map_landmark_std;
+  report.outcomes.assign(report.decisions.size(), {});
+  for (std::size_t i = 0; i < report.decisions.size(); ++i) {
+    const ClusterDecision& decision = report.decisions[i];
+    if (decision.absorbed) {
+      report.outcomes[i] = {decision.landmark_id, MeasurementStatus::kDuplicate, 0.0};
+      continue;
+    }
+    if (!decision.is_new && !ekf_.knows_landmark(decision.landmark_id)) {
+      ekf_.add_known_landmark(decision.landmark_id,
+                              map_.get(decision.landmark_id).mean.cast<double>(),
+                              s * s * Eigen::Matrix3d::Identity());
+    }
+    const int add = decision.is_new ? 1 : 0;
+    batch[add].push_back(measurement(mapped[i], decision.landmark_id, T_map_camera));
+    index[add].push_back(i);
+  }
+  const EkfFrameResult results[2] = {ekf_.update(report.stamp_ns, batch[0]),
+                                     ekf_.add_landmarks(report.stamp_ns, batch[1])};
+  for (int add = 0; add < 2; ++add) {
+    for (std::size_t k = 0; k < index[add].size(); ++k) {
+      report.outcomes[index[add][k]] = results[add].outcomes[k];
+    }
+  }
+  // The map keeps the filter's estimate of each landmark's position.
+  for (const MeasurementOutcome& outcome : report.outcomes) {
+    if (!ekf_.has_landmark(outcome.landmark_id)) continue;
+    Landmark landmark = map_.get(outcome.landmark_id);
+    landmark.mean = ekf_.landmark_position(outcome.landmark_id).cast<float>();
+    map_.update(landmark);
+  }
+}
+
+}  // namespace signature_slam

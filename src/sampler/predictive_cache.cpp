@@ -1,0 +1,90 @@
+// Cached constants of a cluster's log posterior predictive (MODEL.md section 2, "Cost"): the
+// per-point evaluation is a 3x3 triangular solve, two logarithms and table look-ups.
+#include "sampler/predictive_cache.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace signature_slam {
+
+namespace {
+constexpr double kDim = 3.0;
+constexpr double kLogPi = 1.1447298858494002;  // ln(pi)
+}  // namespace
+
+void LgammaTable::reserve(std::size_t size) {
+  values_.reserve(size);
+  for (std::size_t m = values_.size(); m < size; ++m)
+    values_.push_back(std::lgamma(offset_ + static_cast<double>(m)));
+}
+
+namespace {
+double student_t_norm(double dof) {
+  return std::lgamma(0.5 * (dof + kDim)) - std::lgamma(0.5 * dof) -
+         0.5 * kDim * (std::log(dof) + kLogPi);
+}
+}  // namespace
+
+double PredictiveTables::t_norm(std::size_t n, double dof) const {
+  return n < t_norms.size() ? t_norms[n] : student_t_norm(dof);
+}
+
+void PredictiveTables::reserve_t_norms(double nu0, std::size_t count) {
+  for (std::size_t n = t_norms.size(); n < count; ++n)
+    t_norms.push_back(student_t_norm(nu0 - kDim + 1.0 + static_cast<double>(n)));
+}
+
+void PredictiveCache::update(const ClusterPrior& prior, const ClusterStats& stats,
+                             const PredictiveTables& tables) {
+  // Position part of the posterior (MODEL.md section 2), without building ClusterPosterior.
+  const double n = stats.n();
+  const double kappa = prior.kappa0 + n;
+  const Eigen::Vector3d offset = stats.mean() - prior.mu0;
+  const Eigen::Vector3d mu = prior.mu0 + (n / kappa) * offset;
+  const Eigen::Matrix3d& sc = stats.scatter();
+  const double shrink = prior.kappa0 * n / kappa;
+  // Student-t of MODEL.md section 2: dof nu_n - d + 1, scale Psi_n (kappa_n + 1) / (kappa_n dof).
+  t_dof_ = prior.nu0 + n - kDim + 1.0;
+  t_power_ = 0.5 * (t_dof_ + kDim);
+  inv_dof_ = 1.0 / t_dof_;
+  const double f = (kappa + 1.0) / (kappa * t_dof_);
+  const auto entry = [&](int r, int c) {
+    return f * (prior.psi0(r, c) + 0.5 * (sc(r, c) + sc(c, r)) + shrink * offset[r] * offset[c]);
+  };
+  // Closed-form 3x3 Cholesky L and its inverse (rows of L^-1, lower triangle).
+  const double l00 = std::sqrt(entry(0, 0));
+  const double l10 = entry(1, 0) / l00;
+  const double l20 = entry(2, 0) / l00;
+  const double l11 = std::sqrt(entry(1, 1) - l10 * l10);
+  const double l21 = (entry(2, 1) - l20 * l10) / l11;
+  const double l22 = std::sqrt(entry(2, 2) - l20 * l20 - l21 * l21);
+  if (!(l00 > 0.0 && l11 > 0.0 && l22 > 0.0)) {
+    throw std::logic_error("PredictiveCache: predictive scale not positive definite");
+  }
+  inv_chol_[0] = 1.0 / l00;
+  inv_chol_[2] = 1.0 / l11;
+  inv_chol_[5] = 1.0 / l22;
+  inv_chol_[1] = -l10 * inv_chol_[0] * inv_chol_[2];
+  inv_chol_[4] = -l21 * inv_chol_[2] * inv_chol_[5];
+  inv_chol_[3] = -(l20 * inv_chol_[0] + l21 * inv_chol_[1]) * inv_chol_[5];
+  const auto count = static_cast<std::size_t>(stats.n());
+  t_const_ = tables.t_norm(count, t_dof_) - std::log(l00 * l11 * l22);
+  for (int i = 0; i < 3; ++i) loc_[i] = mu[i];
+  // Dirichlet-multinomial: Gamma(sum q) / Gamma(sum q + k_c), sum q = V q0 + total count.
+  colour_const_ = 0.0;
+  if (tables.colour_k > 0) {
+    const auto total = static_cast<std::size_t>(stats.colour_total());
+    colour_const_ =
+        tables.total[total] - tables.total[total + static_cast<std::size_t>(tables.colour_k)];
+  }
+  // Lomax(a_n, b_n): log a_n + a_n log b_n - (a_n + 1) log(b_n + a).
+  const double a_n = prior.a0 + n;
+  lomax_rate_ = prior.b0 + stats.angle_sum();
+  lomax_power_ = a_n + 1.0;
+  const double log_rate = std::log(lomax_rate_);
+  lomax_const_ = std::log(a_n) + a_n * log_rate;
+  bound_const_ = t_const_ + lomax_const_ - lomax_power_ * log_rate;
+}
+
+}  // namespace signature_slam

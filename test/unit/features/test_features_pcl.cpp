@@ -1,0 +1,132 @@
+// The stages that replace PCL's (voxel grid, radius search + normals, FPFH, k-NN colour lookup)
+// against PCL's own classes on the thesis's scene (pcl/milk_cartoon_all_small_clorox.pcd, 3 cm).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/test_data.hpp"
+#include "eval/pcl_reference.hpp"
+#include "features/stages.hpp"
+#include "signature_slam/features/features.hpp"
+#include "signature_slam/io/pcd_io.hpp"
+
+namespace signature_slam {
+namespace {
+
+using features::PointsF;
+
+constexpr double kLeaf = 0.03;  // m, the thesis's leaf
+
+class FeaturesVsPcl : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    cloud_ = new RawCloud(load_pcd(test::data_file("pcl/milk_cartoon_all_small_clorox.pcd")));
+    std::size_t finite = 0;
+    grid_ = new features::VoxelGrid(
+        features::voxel_downsample(*cloud_, features::crop(*cloud_, 0.0, 1.0e6, finite), kLeaf));
+  }
+  static void TearDownTestSuite() {
+    delete grid_;
+    delete cloud_;
+  }
+  static RawCloud* cloud_;
+  static features::VoxelGrid* grid_;
+};
+RawCloud* FeaturesVsPcl::cloud_ = nullptr;
+features::VoxelGrid* FeaturesVsPcl::grid_ = nullptr;
+
+// Same voxels in the same order; centroids equal up to float accumulation (PCL sums in float:
+// ~1e4 points of ~1 m at 6e-8 relative rounding each, far below 1e-5 m); colours within 1 level
+// (PCL truncates the mean, we round it).
+TEST_F(FeaturesVsPcl, VoxelGridMatchesPcl) {
+  std::vector<std::uint8_t> rgb;
+  const PointsF reference = pcl_reference::voxel_grid(*cloud_, kLeaf, rgb);
+  ASSERT_EQ(reference.rows(), grid_->points.rows());
+  EXPECT_LT((reference - grid_->points).cwiseAbs().maxCoeff(), 1e-5);
+  ASSERT_EQ(rgb.size(), grid_->rgb.size());
+  for (std::size_t i = 0; i < rgb.size(); ++i) {
+    ASSERT_LE(std::abs(int(rgb[i]) - int(grid_->rgb[i])), 1) << "colour byte " << i;
+  }
+}
+
+// Normals: PCA in double here, in float in PCL. Tolerance: 99% of points within 1 degree (the
+// rest are near-isotropic neighbourhoods whose smallest eigenvector is ill-conditioned).
+TEST_F(FeaturesVsPcl, NormalsMatchPcl) {
+  const PointsF& points = grid_->points;
+  const features::PointGrid search(points, static_cast<float>(5 * kLeaf));
+  const auto nb = search.radius_neighbours(static_cast<float>(5 * kLeaf), 2);
+  std::vector<std::uint8_t> valid;
+  const PointsF ours =
+      features::estimate_normals(points, nb, static_cast<float>(2.5 * kLeaf), valid, 2);
+  const PointsF reference = pcl_reference::normals(points, 2.5 * kLeaf, 2);
+  std::size_t compared = 0, close = 0;
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const bool pcl_valid = reference.row(i).allFinite();
+    ASSERT_EQ(pcl_valid, valid[static_cast<std::size_t>(i)] != 0) << "point " << i;
+    if (!pcl_valid) continue;
+    ++compared;
+    const double cosine = ours.row(i).cast<double>().dot(reference.row(i).cast<double>());
+    if (cosine > std::cos(M_PI / 180.0)) ++close;
+  }
+  ASSERT_GT(compared, 3000u);
+  EXPECT_GE(static_cast<double>(close), 0.99 * static_cast<double>(compared));
+}
+
+// FPFH from the same normals (PCL's), so that only the search and the FPFH arithmetic are
+// compared. Differences come from the atan2 approximation and float summation order, which move
+// a pair's contribution to the next bin only at a bin edge. Tolerance per point: L1 distance over
+// the 33 bins (total mass 300) below 1 for 99% of points, below 10 for all; the angle scalar a
+// within 0.01 for all.
+TEST_F(FeaturesVsPcl, FpfhMatchesPcl) {
+  const PointsF& points = grid_->points;
+  const PointsF normals = pcl_reference::normals(points, 2.5 * kLeaf, 2);
+  std::vector<std::uint8_t> valid(static_cast<std::size_t>(points.rows()));
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    valid[static_cast<std::size_t>(i)] = normals.row(i).allFinite() ? 1 : 0;
+  }
+  ASSERT_EQ(std::count(valid.begin(), valid.end(), 0), 0) << "the scene has isolated points";
+  const features::PointGrid search(points, static_cast<float>(5 * kLeaf));
+  const auto nb = search.radius_neighbours(static_cast<float>(5 * kLeaf), 2);
+  const features::Fpfh ours = features::compute_fpfh(points, normals, nb, valid, 2);
+  const features::Fpfh reference = pcl_reference::fpfh(points, normals, 5 * kLeaf, 2);
+  std::size_t close = 0;
+  double worst = 0.0, worst_angle = 0.0;
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const double l1 = (ours.row(i) - reference.row(i)).cwiseAbs().sum();
+    close += l1 < 1.0 ? 1 : 0;
+    worst = std::max(worst, l1);
+    worst_angle = std::max(worst_angle, std::abs(features::angle_scalar(ours.row(i).data()) -
+                                                 features::angle_scalar(reference.row(i).data())));
+  }
+  EXPECT_GE(static_cast<double>(close), 0.99 * static_cast<double>(points.rows()));
+  EXPECT_LT(worst, 10.0);
+  EXPECT_LT(worst_angle, 0.01);
+}
+
+// Colour signatures from our grid's k nearest against PCL's kd-tree k nearest. Neighbours are
+// the same sets except for exact distance ties, so 99.5% of rows must be identical.
+TEST_F(FeaturesVsPcl, ColourNeighboursMatchPclKdTree) {
+  const PointsF& points = grid_->points;
+  const int k = 10;
+  const features::PointGrid search(points, static_cast<float>(5 * kLeaf));
+  const auto nb = search.radius_neighbours(static_cast<float>(5 * kLeaf), 2);
+  const std::vector<std::uint8_t> usable(static_cast<std::size_t>(points.rows()), 1);
+  const ColourCounts ours = features::colour_signatures(search, nb, grid_->rgb, usable, k, 2);
+  const auto knn = pcl_reference::k_nearest(points, k);
+  std::size_t same = 0;
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    Eigen::Matrix<std::int32_t, 1, kColourBins> expected =
+        Eigen::Matrix<std::int32_t, 1, kColourBins>::Zero();
+    for (const int q : knn[static_cast<std::size_t>(i)]) {
+      const auto u = static_cast<std::size_t>(q);
+      ++expected[colour_bin(grid_->rgb[3 * u], grid_->rgb[3 * u + 1], grid_->rgb[3 * u + 2])];
+    }
+    ASSERT_EQ(ours.row(i).sum(), k);
+    same += (ours.row(i) == expected) ? 1 : 0;
+  }
+  EXPECT_GE(static_cast<double>(same), 0.995 * static_cast<double>(points.rows()));
+}
+
+}  // namespace
+}  // namespace signature_slam

@@ -1,0 +1,107 @@
+// Plane removal and the contacts it gives back (features/stages.hpp, stage 4), on a synthetic
+// table with a box face standing on it, where the expected sets follow from the geometry.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "features/stages.hpp"
+
+namespace signature_slam {
+namespace {
+
+constexpr double kDistance = 0.02;    // m, RANSAC inlier distance
+constexpr double kMinHeight = 0.005;  // m, contact height
+constexpr double kRadius = 0.045;     // m, contact radius (1.5 leaves of 3 cm)
+
+// A 1 m table at z = 0 sampled every 3 cm, one stray table point 12 mm high far from anything,
+// and a vertical box face at y = 0.2 whose rows stand at the heights `face_z`.
+struct Scene {
+  std::vector<Eigen::Vector3f> points;
+  std::vector<float> face_z{0.003f, 0.008f, 0.015f, 0.03f, 0.045f, 0.06f, 0.075f, 0.09f};
+  std::size_t first_face = 0;  // index of the first face point (7 per row, row by row)
+  std::size_t stray = 0;       // index of the stray table point
+
+  Scene() {
+    for (int i = 0; i < 34; ++i) {
+      for (int j = 0; j < 34; ++j)
+        points.emplace_back(-0.5f + 0.03f * static_cast<float>(i),
+                            -0.5f + 0.03f * static_cast<float>(j), 0.0f);
+    }
+    stray = 0;
+    points[stray].z() = 0.012f;
+    first_face = points.size();
+    for (const float z : face_z) {
+      for (int i = -3; i <= 3; ++i) points.emplace_back(0.03f * static_cast<float>(i), 0.2f, z);
+    }
+  }
+
+  features::PointsF matrix() const {
+    features::PointsF m(static_cast<Eigen::Index>(points.size()), 3);
+    for (std::size_t p = 0; p < points.size(); ++p) m.row(static_cast<Eigen::Index>(p)) = points[p];
+    return m;
+  }
+};
+
+TEST(PlaneRemoval, FindsTheTableAndReturnsItsModel) {
+  const Scene scene;
+  const features::PointsF points = scene.matrix();
+  std::vector<std::uint8_t> keep(points.rows(), 1);
+  std::size_t removed = 0;
+  const auto planes = features::remove_planes(points, keep, 3, kDistance, 200, 500, removed);
+  // The table and the face's three rows at most 2 cm high are one plane; what is left (35 face
+  // points) is fewer than 500, so the removal stops there.
+  ASSERT_EQ(planes.size(), 1u);
+  EXPECT_EQ(removed, 34u * 34u + 3u * 7u);
+  EXPECT_NEAR(planes[0].head<3>().norm(), 1.0f, 1e-6f);
+  EXPECT_NEAR(std::abs(planes[0].z()), 1.0f, 1e-3f);
+  // Least squares over the inliers lifts the plane by their mean height, 0.16 mm.
+  EXPECT_NEAR(planes[0][3] / planes[0].z(), 0.0f, 1e-3f);
+  for (std::size_t p = 0; p < scene.points.size(); ++p) {
+    const bool low = scene.points[p].z() <= static_cast<float>(kDistance);
+    EXPECT_EQ(keep[p], low ? 0 : 1) << "point " << p;
+  }
+}
+
+// Given back: the face rows 8 and 15 mm high (above kMinHeight, within kRadius of the row 4.5 cm
+// high, which stands more than 2 kDistance off the table).
+// Not given back: the 3 mm row (below kMinHeight), the table under the face (height 0), and the
+// stray point 12 mm high whose neighbours are all table.
+TEST(PlaneRemoval, ContactsOfKeptPointsComeBack) {
+  const Scene scene;
+  const features::PointsF points = scene.matrix();
+  const std::vector<std::uint8_t> before(points.rows(), 1);
+  std::vector<std::uint8_t> keep = before;
+  std::size_t removed = 0;
+  const auto planes = features::remove_planes(points, keep, 1, kDistance, 200, 500, removed);
+  ASSERT_EQ(planes.size(), 1u);
+  const std::size_t restored = features::restore_plane_contacts(points, planes, before, keep,
+                                                                kDistance, kMinHeight, kRadius);
+  EXPECT_EQ(restored, 2u * 7u);
+  for (std::size_t p = 0; p < scene.first_face; ++p) EXPECT_EQ(keep[p], 0) << "table point " << p;
+  for (std::size_t row = 0; row < scene.face_z.size(); ++row) {
+    for (std::size_t i = 0; i < 7; ++i) {
+      EXPECT_EQ(keep[scene.first_face + 7 * row + i], row == 0 ? 0 : 1) << "face row " << row;
+    }
+  }
+  EXPECT_EQ(keep[scene.stray], 0);
+}
+
+TEST(PlaneRemoval, ContactsNeedAKeptNeighbour) {
+  const Scene scene;
+  const features::PointsF points = scene.matrix();
+  std::vector<std::uint8_t> before(points.rows(), 1);
+  // Without the face rows above 3 cm the only kept row is 3 cm high, less than 2 kDistance: it
+  // could be the noise of a far plane, so nothing comes back.
+  for (std::size_t p = scene.first_face + 4 * 7; p < before.size(); ++p) before[p] = 0;
+  std::vector<std::uint8_t> keep = before;
+  std::size_t removed = 0;
+  const auto planes = features::remove_planes(points, keep, 1, kDistance, 200, 500, removed);
+  ASSERT_EQ(planes.size(), 1u);
+  EXPECT_EQ(features::restore_plane_contacts(points, planes, before, keep, kDistance, kMinHeight,
+                                             kRadius),
+            0u);
+}
+
+}  // namespace
+}  // namespace signature_slam

@@ -1,0 +1,106 @@
+// load_pcd on the real PCD flavours of ../shared/data (x y z rgba, x y z, label x y z rgba;
+// binary_compressed) and save_features_pcd read back through load_pcd.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "common/test_data.hpp"
+#include "signature_slam/features/features.hpp"
+#include "signature_slam/io/pcd_io.hpp"
+
+namespace signature_slam {
+namespace {
+
+std::size_t finite_count(const RawCloud& c) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    n += std::isfinite(c.xyz[3 * i]) && std::isfinite(c.xyz[3 * i + 1]) &&
+                 std::isfinite(c.xyz[3 * i + 2])
+             ? 1
+             : 0;
+  }
+  return n;
+}
+
+// Counts from data/README.md.
+TEST(LoadPcd, OrganisedColourCloud) {
+  const RawCloud c = load_pcd(test::data_file("pcl/milk_cartoon_all_small_clorox.pcd"));
+  EXPECT_EQ(c.width, 640u);
+  EXPECT_EQ(c.height, 480u);
+  EXPECT_EQ(c.size(), 307200u);
+  EXPECT_EQ(finite_count(c), 241407u);
+  ASSERT_TRUE(c.has_colour());
+  EXPECT_EQ(c.rgb.size(), 3 * c.size());
+  EXPECT_TRUE(c.labels.empty());
+}
+
+TEST(LoadPcd, UnorganisedAndColourless) {
+  const RawCloud milk = load_pcd(test::data_file("pcl/milk_color.pcd"));
+  EXPECT_EQ(milk.size(), 13704u);
+  EXPECT_EQ(milk.height, 1u);
+  const RawCloud room = load_pcd(test::data_file("kinect_sequence/room_capture0001.pcd"));
+  EXPECT_EQ(room.size(), 307200u);
+  EXPECT_FALSE(room.has_colour());
+}
+
+// mOSD: label 0 exactly on the invalid (NaN) points, table parts 1-9, objects 20 and up.
+TEST(LoadPcd, LabelledScene) {
+  const RawCloud c = load_pcd(test::data_file("mosd/learn0.pcd"));
+  ASSERT_EQ(c.labels.size(), c.size());
+  ASSERT_TRUE(c.has_colour());
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const bool valid = std::isfinite(c.xyz[3 * i + 2]);
+    ASSERT_EQ(c.labels[i] == 0, !valid) << "point " << i;
+    ASSERT_TRUE(c.labels[i] < 10 || c.labels[i] >= 20) << "label " << c.labels[i];
+  }
+}
+
+TEST(LoadPcd, BadFilesAreNamed) {
+  const auto message = [](const std::string& path) {
+    try {
+      load_pcd(path);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message("/nonexistent/x.pcd").find("/nonexistent/x.pcd"), std::string::npos);
+  const std::string garbage = ::testing::TempDir() + "garbage.pcd";
+  std::ofstream(garbage) << "this is not a point cloud\n";
+  EXPECT_NE(message(garbage).find(garbage), std::string::npos);
+  const std::string no_xyz = ::testing::TempDir() + "no_xyz.pcd";
+  std::ofstream(no_xyz) << "VERSION 0.7\nFIELDS a b\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1\n"
+                           "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2\n";
+  EXPECT_NE(message(no_xyz).find("no float field 'x'"), std::string::npos);
+}
+
+// The written positions and colours come back through the reader (float positions, so to
+// float precision); the colour counts are there as a field of kColourBins values.
+TEST(SaveFeaturesPcd, RoundTrip) {
+  const RawCloud milk = load_pcd(test::data_file("pcl/milk_color.pcd"));
+  const FeatureResult r =
+      FeatureExtractor(FeaturesConfig{}).extract(milk, Eigen::Isometry3d::Identity());
+  ASSERT_GT(r.obs.size(), 50u);
+  const std::string path = ::testing::TempDir() + "features.pcd";
+  save_features_pcd(path, r);
+  const RawCloud back = load_pcd(path);
+  ASSERT_EQ(back.size(), r.obs.size());
+  ASSERT_TRUE(back.has_colour());
+  for (std::size_t i = 0; i < back.size(); ++i) {
+    for (int d = 0; d < 3; ++d) {
+      EXPECT_NEAR(back.xyz[3 * i + d], r.obs.positions(static_cast<Eigen::Index>(i), d), 1e-6);
+      EXPECT_EQ(back.rgb[3 * i + d], r.rgb[3 * i + d]);
+    }
+  }
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::getline(in, line);
+  std::getline(in, line);
+  EXPECT_EQ(line, "FIELDS x y z rgb angle voxel colour");
+  EXPECT_THROW(save_features_pcd("/nonexistent/dir/f.pcd", r), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace signature_slam
