@@ -1,77 +1,61 @@
-// Minimal command-line handling shared by the tools: `--name value` options, `--flag` switches,
-// positional words, and `--help`. Errors throw std::invalid_argument naming the option.
+// The tools' command lines: CLI11 (`--name value`, `--name=value`, flags, positionals, `--help`)
+// with the project's conventions: every numeric option checks its text and an error names the
+// option and the type it expects ("--rate: expected a number, got 'abc'"); any error ends the
+// tool with "<tool>: error: <message>" on stderr and exit code 1.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
-#include <map>
+#include <functional>
 #include <stdexcept>
 #include <string>
-#include <vector>
+#include <type_traits>
 
 namespace signature_slam::cli {
 
-class Args {
- public:
-  /// `flags` are the options that take no value; every other `--name` takes the next word.
-  Args(int argc, char** argv, const std::vector<std::string>& flags) {
-    for (int i = 1; i < argc; ++i) {
-      const std::string word = argv[i];
-      if (word == "--help" || word == "-h") {
-        help_ = true;
-      } else if (word.rfind("--", 0) == 0) {
-        const std::string name = word.substr(2);
-        if (is_flag(flags, name)) {
-          options_[name] = "true";
-        } else {
-          if (i + 1 >= argc) throw std::invalid_argument("--" + name + " needs a value");
-          options_[name] = argv[++i];
+/// A validator that accepts only text reading as a T, saying which type it expected.
+template <class T>
+CLI::Validator expects() {
+  static_assert(std::is_arithmetic_v<T>, "numeric options only");
+  const std::string what = std::is_floating_point_v<T> ? "a number"
+                           : std::is_unsigned_v<T>     ? "a non-negative integer"
+                                                       : "an integer";
+  return CLI::Validator(
+      [what](std::string& text) {
+        T value{};
+        const bool negative = !text.empty() && text[0] == '-';
+        if ((std::is_unsigned_v<T> && negative) || !CLI::detail::lexical_cast(text, value)) {
+          return "expected " + what + ", got '" + text + "'";
         }
-      } else {
-        positional_.push_back(word);
-      }
-    }
-  }
+        return std::string();
+      },
+      std::is_floating_point_v<T> ? "NUMBER" : "INTEGER");
+}
 
-  bool help() const { return help_; }
-  bool has(const std::string& name) const { return options_.count(name) > 0; }
-  std::string get(const std::string& name, const std::string& fallback = "") const {
-    const auto it = options_.find(name);
-    return it == options_.end() ? fallback : it->second;
-  }
-  std::string require(const std::string& name) const {
-    if (!has(name)) throw std::invalid_argument("missing required option --" + name);
-    return get(name);
-  }
-  const std::vector<std::string>& positional() const { return positional_; }
+/// `app.add_option` for a number, with the type check above and the default shown in --help.
+template <class T>
+CLI::Option* number(CLI::App& app, const std::string& name, T& value, const std::string& help) {
+  return app.add_option(name, value, help)->check(expects<T>())->capture_default_str();
+}
 
-  /// Refuses options that the tool does not know.
-  void allow_only(const std::vector<std::string>& known) const {
-    for (const auto& entry : options_) {
-      bool ok = false;
-      for (const auto& name : known) ok = ok || name == entry.first;
-      if (!ok) throw std::invalid_argument("unknown option --" + entry.first);
-    }
+/// Parses the command line into `app`'s options, then runs `body`. `--help` prints the usage
+/// (exit 0); a command-line error or an exception from `body` prints "<tool>: error: ..." and
+/// returns 1.
+inline int run_tool(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  const std::string tool = app.get_name();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    std::fputs(app.help().c_str(), stdout);
+    return 0;
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "%s: error: %s (see --help)\n", tool.c_str(), e.what());
+    return 1;
   }
-
- private:
-  static bool is_flag(const std::vector<std::string>& flags, const std::string& name) {
-    for (const auto& flag : flags)
-      if (flag == name) return true;
-    return false;
-  }
-
-  bool help_ = false;
-  std::map<std::string, std::string> options_;
-  std::vector<std::string> positional_;
-};
-
-/// Runs `body` and turns any exception into "<tool>: error: <message>" on stderr and exit 1.
-template <class Body>
-int run_tool(const char* tool, Body&& body) {
   try {
     return body();
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: error: %s\n", tool, e.what());
+    std::fprintf(stderr, "%s: error: %s\n", tool.c_str(), e.what());
     return 1;
   }
 }

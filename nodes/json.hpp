@@ -1,56 +1,19 @@
-// One-line JSON objects for the tools' last line of output.
+// The tools' JSON output (nlohmann/json): keys in insertion order, doubles printed so that they
+// read back exactly (a stamp of 1.7e9 s keeps its nanoseconds' digits), non-finite numbers as
+// null, strings escaped per RFC 8259.
 #pragma once
 
-#include <cmath>
 #include <cstdio>
-#include <string>
+#include <nlohmann/json.hpp>
 
 namespace signature_slam::cli {
 
-class JsonObject {
- public:
-  JsonObject& add(const std::string& key, double value) {
-    char buffer[64];
-    if (std::isfinite(value)) {
-      std::snprintf(buffer, sizeof(buffer), "%.6g", value);
-    } else {
-      std::snprintf(buffer, sizeof(buffer), "null");
-    }
-    return raw(key, buffer);
-  }
-  JsonObject& add(const std::string& key, std::size_t value) {
-    return raw(key, std::to_string(value));
-  }
-  JsonObject& add(const std::string& key, int value) { return raw(key, std::to_string(value)); }
-  JsonObject& add(const std::string& key, bool value) { return raw(key, value ? "true" : "false"); }
-  JsonObject& add(const std::string& key, const std::string& value) {
-    return raw(key, quote(value));
-  }
-  JsonObject& add(const std::string& key, const char* value) {
-    return add(key, std::string(value));
-  }
-  JsonObject& add(const std::string& key, const JsonObject& value) { return raw(key, value.str()); }
+using Json = nlohmann::ordered_json;
 
-  std::string str() const { return "{" + body_ + "}"; }
-
- private:
-  JsonObject& raw(const std::string& key, const std::string& value) {
-    body_ += (body_.empty() ? "" : ", ") + quote(key) + ": " + value;
-    return *this;
-  }
-  static std::string quote(const std::string& s) {
-    std::string out = "\"";
-    for (const char c : s) {
-      if (c == '"' || c == '\\') out += '\\';
-      if (static_cast<unsigned char>(c) < 0x20) {
-        out += ' ';
-        continue;
-      }
-      out += c;
-    }
-    return out + "\"";
-  }
-  std::string body_;
-};
+/// Prints `value` as one line (the tools' last line of output).
+inline void print_line(const Json& value) {
+  std::printf("%s\n", value.dump().c_str());
+  std::fflush(stdout);
+}
 
 }  // namespace signature_slam::cli

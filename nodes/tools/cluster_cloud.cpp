@@ -15,9 +15,7 @@ namespace {
 
 using namespace signature_slam;
 
-const char* const kUsage =
-    "usage: cluster_cloud --pcd FILE [--config YAML] [--evaluate [--colour-within-objects]]\n"
-    "                     [--out FILE.pcd]\n"
+const char* const kDescription =
     "  Runs the feature stage and one step of the SMC sampler on one PCD (the map frame is the\n"
     "  sensor frame). --config reads the features, sampler and pipeline (seed) sections of a\n"
     "  YAML file. --evaluate scores the clusters against the PCD's `label` field (mOSD object\n"
@@ -28,83 +26,86 @@ const char* const kUsage =
     "  the sampler missed a better partition, below it the model prefers the output.\n"
     "  --colour-within-objects (an oracle, with --evaluate) counts each colour signature over\n"
     "  neighbours of the point's own labelled object (a cloud without colour has none to count).\n"
-    "  --out writes the output points coloured by cluster. The last line is one JSON object.\n";
+    "  --out writes the output points coloured by cluster. The last line is one JSON object.";
+
+struct Options {
+  std::string pcd, config, out;
+  bool evaluate = false, colour_within_objects = false;
+};
 
 bool is_object(std::int64_t object) {
   return object >= 2;
 }
 
 // log p(z, x) of the output, of the objects, and of the output without straddling rows.
-cli::JsonObject log_posteriors(const FeatureResult& features, const FrameResult& clustering,
+cli::Json log_posteriors(const FeatureResult& features, const FrameResult& clustering,
                                const std::vector<std::int64_t>& objects,
                                const SamplerConfig& config) {
   const std::vector<std::int64_t> output = cluster_of_rows(features, clustering.clusters);
   const auto score = [&](const std::vector<std::int64_t>& partition) {
     return log_partition_posterior(features.obs, partition, config);
   };
-  cli::JsonObject out;
-  out.add("output", score(output)).add("objects", score(objects));
-  out.add("output_without_straddling", score(without_straddling(output, objects, is_object)));
-  return out;
+  return {{"output", score(output)},
+          {"objects", score(objects)},
+          {"output_without_straddling", score(without_straddling(output, objects, is_object))}};
 }
 
-int run(const cli::Args& args) {
+int run(const Options& o) {
   PipelineConfig config;
-  if (args.has("config"))
-    config = load_pipeline_config(YamlParamSource::from_file(args.get("config")));
-  const RawCloud cloud = load_pcd(args.require("pcd"));
-  if (args.has("evaluate") && cloud.labels.empty()) {
-    throw std::invalid_argument(args.get("pcd") + " has no label field to --evaluate against");
-  }
-  if (args.has("colour-within-objects") && !args.has("evaluate")) {
-    throw std::invalid_argument("--colour-within-objects needs --evaluate");
+  if (!o.config.empty()) config = load_pipeline_config(YamlParamSource::from_file(o.config));
+  const RawCloud cloud = load_pcd(o.pcd);
+  if (o.evaluate && cloud.labels.empty()) {
+    throw std::invalid_argument(o.pcd + " has no label field to --evaluate against");
   }
   const FeatureExtractor extractor(config.features);
   SmcSampler sampler(config.sampler);
   Rng rng(static_cast<Rng::result_type>(config.pipeline.seed));
   const Stopwatch total;
   FeatureResult features = extractor.extract(cloud, Eigen::Isometry3d::Identity());
-  const std::vector<std::int64_t> objects = args.has("evaluate")
+  const std::vector<std::int64_t> objects = o.evaluate
                                                 ? object_of_rows(cloud, features, mosd_object_label)
                                                 : std::vector<std::int64_t>{};
-  if (args.has("colour-within-objects") && features.colour) {
+  if (o.colour_within_objects && features.colour) {
     features.obs.colour_counts =
         colour_signatures_within_groups(features.obs, features.rgb, objects);
   }
   const Stopwatch sampling;
   const FrameResult clustering = sampler.step(features.obs, rng);
-  cli::JsonObject ms;
-  ms.add("features", features.ms.total).add("sampling", sampling.ms()).add("total", total.ms());
-
-  cli::JsonObject out;
-  out.add("clusters", clustering.clusters.size()).add("points", features.obs.size());
-  if (args.has("evaluate")) {
+  const double sampling_ms = sampling.ms();
+  cli::Json out;
+  out["clusters"] = clustering.clusters.size();
+  out["points"] = features.obs.size();
+  if (o.evaluate) {
     const SceneScores s = evaluate_scene(cloud, features, clustering.clusters, config.features.leaf,
                                          mosd_object_label, is_object);
-    out.add("ari", s.scores.ari).add("homogeneity", s.scores.homogeneity);
-    out.add("completeness", s.scores.completeness).add("objects", s.objects);
-    out.add("evaluated_voxels", s.voxels).add("clusters_on_objects", s.clusters);
-    out.add("log_posterior", log_posteriors(features, clustering, objects, config.sampler));
+    out["ari"] = s.scores.ari;
+    out["homogeneity"] = s.scores.homogeneity;
+    out["completeness"] = s.scores.completeness;
+    out["objects"] = s.objects;
+    out["evaluated_voxels"] = s.voxels;
+    out["clusters_on_objects"] = s.clusters;
+    out["log_posterior"] = log_posteriors(features, clustering, objects, config.sampler);
   }
-  if (args.has("out")) {
+  if (!o.out.empty()) {
     features.rgb = cluster_rgb(features.obs.size(), clustering.clusters, 60);
-    save_features_pcd(args.get("out"), features);
+    save_features_pcd(o.out, features);
   }
-  out.add("ms", ms);
-  std::printf("%s\n", out.str().c_str());
+  out["ms"] = {{"features", features.ms.total}, {"sampling", sampling_ms}, {"total", total.ms()}};
+  cli::print_line(out);
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return cli::run_tool("cluster_cloud", [&] {
-    const cli::Args args(argc, argv, {"evaluate", "colour-within-objects"});
-    if (args.help()) {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    args.allow_only({"pcd", "config", "evaluate", "colour-within-objects", "out"});
-    return run(args);
-  });
+  CLI::App app(kDescription, "cluster_cloud");
+  Options o;
+  app.add_option("--pcd", o.pcd, "PCD file")->required();
+  app.add_option("--config", o.config, "YAML file (features, sampler, pipeline sections)");
+  auto* evaluate = app.add_flag("--evaluate", o.evaluate, "score against the label field");
+  app.add_flag("--colour-within-objects", o.colour_within_objects,
+               "with --evaluate: colour signatures within each labelled object (an oracle)")
+      ->needs(evaluate);
+  app.add_option("--out", o.out, "PCD of the output points coloured by cluster");
+  return cli::run_tool(app, argc, argv, [&] { return run(o); });
 }

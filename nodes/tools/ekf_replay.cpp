@@ -22,11 +22,13 @@ using signature_slam::EkfSlam;
 using signature_slam::LandmarkMeasurement;
 using signature_slam::StampNs;
 
-constexpr const char* kUsage =
-    "usage: ekf_replay --input EVENTS.txt --output TRAJ.tum [--config FILE.yaml]\n"
-    "                  [--T-base-camera \"tx ty tz qx qy qz qw\"]\n"
+constexpr const char* kDescription =
     "Runs the EKF (config section 'ekf') over odometry ('odom') and landmark ('match', 'new')\n"
-    "lines and writes the pose after every stamp as 't tx ty tz qx qy qz qw' (t in s).\n";
+    "lines and writes the pose after every stamp as 't tx ty tz qx qy qz qw' (t in s).";
+
+struct Options {
+  std::string input, output, config, T_base_camera;
+};
 
 Eigen::Isometry3d read_pose(std::istream& in, const std::string& what) {
   double v[7];
@@ -81,27 +83,20 @@ void apply_line(EkfSlam& ekf, const std::string& kind, StampNs stamp, std::istre
   }
 }
 
-int run(int argc, char** argv) {
-  const signature_slam::cli::Args args(argc, argv, {});
-  if (args.help()) {
-    std::cout << kUsage;
-    return 0;
-  }
-  args.allow_only({"input", "output", "config", "T-base-camera"});
+int run(const Options& o) {
   signature_slam::EkfConfig cfg;
-  if (args.has("config"))
-    signature_slam::load_config(signature_slam::YamlParamSource::from_file(args.get("config")),
-                                cfg);
+  if (!o.config.empty())
+    signature_slam::load_config(signature_slam::YamlParamSource::from_file(o.config), cfg);
   Eigen::Isometry3d T_bc = Eigen::Isometry3d::Identity();
-  if (args.has("T-base-camera")) {
-    std::istringstream words(args.get("T-base-camera"));
+  if (!o.T_base_camera.empty()) {
+    std::istringstream words(o.T_base_camera);
     T_bc = read_pose(words, "--T-base-camera");
   }
   EkfSlam ekf(cfg, T_bc);
-  std::ifstream in(args.require("input"));
-  if (!in) throw std::invalid_argument("cannot read --input " + args.get("input"));
-  std::ofstream out(args.require("output"));
-  if (!out) throw std::invalid_argument("cannot write --output " + args.get("output"));
+  std::ifstream in(o.input);
+  if (!in) throw std::invalid_argument("cannot read --input " + o.input);
+  std::ofstream out(o.output);
+  if (!out) throw std::invalid_argument("cannot write --output " + o.output);
   std::string line;
   std::size_t number = 0;
   bool any = false;
@@ -111,7 +106,7 @@ int run(int argc, char** argv) {
     std::istringstream words(line);
     std::string kind;
     if (!(words >> kind) || kind[0] == '#') continue;
-    const std::string what = args.get("input") + ":" + std::to_string(number);
+    const std::string what = o.input + ":" + std::to_string(number);
     StampNs stamp = 0;
     if (!(words >> stamp)) throw std::invalid_argument(what + ": expected a stamp in ns");
     if (any && stamp != current) write_pose(out, current, ekf.T_map_base());
@@ -132,5 +127,11 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return signature_slam::cli::run_tool("ekf_replay", [&] { return run(argc, argv); });
+  CLI::App app(kDescription, "ekf_replay");
+  Options o;
+  app.add_option("--input", o.input, "events file (odom, match, new lines)")->required();
+  app.add_option("--output", o.output, "TUM trajectory to write")->required();
+  app.add_option("--config", o.config, "YAML file with an 'ekf' section");
+  app.add_option("--T-base-camera", o.T_base_camera, "camera extrinsics: \"tx ty tz qx qy qz qw\"");
+  return signature_slam::cli::run_tool(app, argc, argv, [&] { return run(o); });
 }

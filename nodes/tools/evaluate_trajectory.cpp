@@ -12,9 +12,7 @@ namespace {
 
 using namespace signature_slam;
 
-const char* const kUsage =
-    "usage: evaluate_trajectory --ref GT.txt --est EST.txt [--max-diff S] [--align se3|sim3|none]\n"
-    "                           [--delta N] [--delta-unit frames|m|s] [--pairs-out FILE.txt]\n"
+const char* const kDescription =
     "  Pairs each pose of the shorter trajectory with the nearest stamp of the other within\n"
     "  --max-diff seconds (default 0.01), aligns the estimate onto the reference by least squares\n"
     "  (Umeyama; default se3, sim3 also fits a scale), then reports the ATE (distance between\n"
@@ -22,12 +20,16 @@ const char* const kUsage =
     "  --delta frames, metres travelled or seconds; default 1 frame). Figures equal evo's\n"
     "  `evo_ape -a` (-as for sim3) and `evo_rpe --delta N --delta_unit f|m`. --pairs-out writes\n"
     "  one line per pair: 't ref_x ref_y ref_z est_x est_y est_z ate' (aligned, m).\n"
-    "  The last line is one JSON object.\n";
+    "  The last line is one JSON object.";
 
-cli::JsonObject stats_json(const ErrorStats& s) {
-  cli::JsonObject out;
-  out.add("rmse", s.rmse).add("mean", s.mean).add("median", s.median).add("std", s.std);
-  return out.add("min", s.min).add("max", s.max).add("count", s.count);
+struct Options {
+  std::string ref, est, align, delta_unit, pairs_out;
+  EvaluationOptions evaluation;
+};
+
+cli::Json stats_json(const ErrorStats& s) {
+  return {{"rmse", s.rmse}, {"mean", s.mean}, {"median", s.median}, {"std", s.std},
+          {"min", s.min},   {"max", s.max},   {"count", s.count}};
 }
 
 void print_stats(const char* name, const ErrorStats& s) {
@@ -50,30 +52,12 @@ void write_pairs(const std::string& path, const TrajectoryEvaluation& e) {
   if (!out.flush()) throw std::runtime_error("write failed on --pairs-out " + path);
 }
 
-double number(const cli::Args& args, const std::string& name, double fallback) {
-  if (!args.has(name)) return fallback;
-  const std::string text = args.get(name);
-  std::size_t used = 0;
-  double value = 0.0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size())
-    throw std::invalid_argument("--" + name + " '" + text + "' is not a number");
-  return value;
-}
-
-int run(const cli::Args& args) {
-  EvaluationOptions options;
-  options.max_diff_s = number(args, "max-diff", options.max_diff_s);
-  options.alignment = parse_alignment(args.get("align", alignment_name(options.alignment)));
-  options.delta = number(args, "delta", options.delta);
-  options.delta_unit =
-      parse_delta_unit(args.get("delta-unit", delta_unit_name(options.delta_unit)));
-  const Trajectory reference = read_tum(args.require("ref"));
-  const Trajectory estimate = read_tum(args.require("est"));
+int run(Options& o) {
+  EvaluationOptions& options = o.evaluation;
+  options.alignment = parse_alignment(o.align);
+  options.delta_unit = parse_delta_unit(o.delta_unit);
+  const Trajectory reference = read_tum(o.ref);
+  const Trajectory estimate = read_tum(o.est);
   const TrajectoryEvaluation e = evaluate_trajectory(reference, estimate, options);
   const Similarity& a = e.alignment;
   std::printf("%zu pairs: %zu estimate and %zu reference poses, stamps at most %g s apart\n",
@@ -85,29 +69,33 @@ int run(const cli::Args& args) {
   print_stats("ATE", e.ate_stats);
   std::printf("RPE over %g %s:\n", options.delta, delta_unit_name(options.delta_unit));
   print_stats("RPE", e.rpe_stats);
-  if (args.has("pairs-out")) write_pairs(args.get("pairs-out"), e);
-  cli::JsonObject out;
-  out.add("pairs", e.ate.size()).add("reference_poses", reference.size());
-  out.add("estimate_poses", estimate.size()).add("max_diff", options.max_diff_s);
-  out.add("alignment", alignment_name(options.alignment)).add("scale", a.scale);
-  out.add("delta", options.delta).add("delta_unit", delta_unit_name(options.delta_unit));
-  out.add("ate", stats_json(e.ate_stats)).add("rpe", stats_json(e.rpe_stats));
-  std::printf("%s\n", out.str().c_str());
+  if (!o.pairs_out.empty()) write_pairs(o.pairs_out, e);
+  cli::print_line({{"pairs", e.ate.size()},
+                   {"reference_poses", reference.size()},
+                   {"estimate_poses", estimate.size()},
+                   {"max_diff", options.max_diff_s},
+                   {"alignment", alignment_name(options.alignment)},
+                   {"scale", a.scale},
+                   {"delta", options.delta},
+                   {"delta_unit", delta_unit_name(options.delta_unit)},
+                   {"ate", stats_json(e.ate_stats)},
+                   {"rpe", stats_json(e.rpe_stats)}});
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return cli::run_tool("evaluate_trajectory", [&] {
-    const cli::Args args(argc, argv, {});
-    if (args.help()) {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    args.allow_only({"ref", "est", "max-diff", "align", "delta", "delta-unit", "pairs-out"});
-    if (!args.positional().empty())
-      throw std::invalid_argument("unexpected argument '" + args.positional().front() + "'");
-    return run(args);
-  });
+  CLI::App app(kDescription, "evaluate_trajectory");
+  Options o;
+  o.align = alignment_name(o.evaluation.alignment);
+  o.delta_unit = delta_unit_name(o.evaluation.delta_unit);
+  app.add_option("--ref", o.ref, "reference (ground truth) TUM file")->required();
+  app.add_option("--est", o.est, "estimated TUM file")->required();
+  cli::number(app, "--max-diff", o.evaluation.max_diff_s, "s, largest stamp difference of a pair");
+  app.add_option("--align", o.align, "se3, sim3 or none")->capture_default_str();
+  cli::number(app, "--delta", o.evaluation.delta, "RPE step, in --delta-unit");
+  app.add_option("--delta-unit", o.delta_unit, "frames, m or s")->capture_default_str();
+  app.add_option("--pairs-out", o.pairs_out, "one line per pair (aligned positions, ATE)");
+  return cli::run_tool(app, argc, argv, [&] { return run(o); });
 }

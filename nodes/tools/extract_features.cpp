@@ -5,62 +5,65 @@
 #include <string>
 
 #include "cli.hpp"
+#include "json.hpp"
 #include "signature_slam/common/yaml_params.hpp"
 #include "signature_slam/features/features.hpp"
 #include "signature_slam/io/pcd_io.hpp"
 
 namespace {
 
-const char* const kUsage =
-    "usage: extract_features --pcd FILE [--config YAML] [--out FILE.pcd]\n"
+const char* const kDescription =
     "  Runs the feature stage (range crop, voxel grid, optional outlier and plane removal,\n"
     "  normals, FPFH, angular scalar, colour signature) on one PCD in the sensor frame (the map\n"
     "  frame is taken equal to it). --config reads the 'features' section of a YAML file;\n"
     "  --out writes the output points (x y z [rgb] angle voxel [colour]) as a binary PCD.\n"
-    "  The last line printed is one JSON object with the point counts and stage times (ms).\n";
+    "  The last line printed is one JSON object with the point counts and stage times (ms).";
 
-std::string json(const signature_slam::FeatureResult& r) {
+signature_slam::cli::Json json(const signature_slam::FeatureResult& r) {
   const auto& c = r.counts;
   const auto& t = r.ms;
-  char buffer[1024];
-  std::snprintf(buffer, sizeof(buffer),
-                "{\"input_points\": %zu, \"finite_points\": %zu, \"in_range_points\": %zu, "
-                "\"voxels\": %zu, \"outliers_removed\": %zu, \"plane_points_removed\": %zu, "
-                "\"isolated_removed\": %zu, \"output_points\": %zu, \"colour\": %s, "
-                "\"colour_bins\": %d, \"empty_reason\": \"%s\", \"ms\": {\"crop\": %.3f, "
-                "\"voxel\": %.3f, \"outliers\": %.3f, \"planes\": %.3f, \"neighbours\": %.3f, "
-                "\"normals\": %.3f, \"fpfh\": %.3f, \"colour\": %.3f, \"total\": %.3f}}",
-                c.input_points, c.finite_points, c.in_range_points, c.voxels, c.outliers_removed,
-                c.plane_points_removed, c.isolated_removed, c.output_points,
-                r.colour ? "true" : "false", r.obs.colour_bins(), r.empty_reason.c_str(), t.crop,
-                t.voxel, t.outliers, t.planes, t.neighbours, t.normals, t.fpfh, t.colour, t.total);
-  return buffer;
+  return {{"input_points", c.input_points},
+          {"finite_points", c.finite_points},
+          {"in_range_points", c.in_range_points},
+          {"voxels", c.voxels},
+          {"outliers_removed", c.outliers_removed},
+          {"plane_points_removed", c.plane_points_removed},
+          {"isolated_removed", c.isolated_removed},
+          {"output_points", c.output_points},
+          {"colour", r.colour},
+          {"colour_bins", r.obs.colour_bins()},
+          {"empty_reason", r.empty_reason},
+          {"ms",
+           {{"crop", t.crop},
+            {"voxel", t.voxel},
+            {"outliers", t.outliers},
+            {"planes", t.planes},
+            {"neighbours", t.neighbours},
+            {"normals", t.normals},
+            {"fpfh", t.fpfh},
+            {"colour", t.colour},
+            {"total", t.total}}}};
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return signature_slam::cli::run_tool("extract_features", [&]() {
-    const signature_slam::cli::Args args(argc, argv, {});
-    if (args.help()) {
-      std::printf("%s", kUsage);
-      return 0;
-    }
-    args.allow_only({"pcd", "config", "out"});
-    if (!args.positional().empty()) {
-      throw std::invalid_argument("unexpected argument '" + args.positional().front() + "'");
-    }
+  CLI::App app(kDescription, "extract_features");
+  std::string pcd, config_path, out;
+  app.add_option("--pcd", pcd, "PCD file")->required();
+  app.add_option("--config", config_path, "YAML file with a 'features' section");
+  app.add_option("--out", out, "binary PCD of the output points and their features");
+  return signature_slam::cli::run_tool(app, argc, argv, [&]() {
     signature_slam::FeaturesConfig config;
-    if (args.has("config")) {
-      signature_slam::load_config(signature_slam::YamlParamSource::from_file(args.get("config")),
-                                  config);
+    if (!config_path.empty()) {
+      signature_slam::load_config(signature_slam::YamlParamSource::from_file(config_path), config);
     }
     const signature_slam::FeatureExtractor extractor(config);
-    const signature_slam::RawCloud cloud = signature_slam::load_pcd(args.require("pcd"));
+    const signature_slam::RawCloud cloud = signature_slam::load_pcd(pcd);
     const signature_slam::FeatureResult result =
         extractor.extract(cloud, Eigen::Isometry3d::Identity());
-    if (args.has("out")) signature_slam::save_features_pcd(args.get("out"), result);
-    std::printf("%s\n", json(result).c_str());
+    if (!out.empty()) signature_slam::save_features_pcd(out, result);
+    signature_slam::cli::print_line(json(result));
     return 0;
   });
 }

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "json.hpp"
 #include "signature_slam/display/colour_display.hpp"
 #include "signature_slam/matching/map_store.hpp"
 
@@ -20,14 +21,14 @@ namespace {
 using signature_slam::Landmark;
 using signature_slam::MapStore;
 
-constexpr const char* kUsage =
-    "usage: map_tool info FILE\n"
-    "       map_tool export FILE --format csv|json [--out FILE]\n"
+namespace cli = signature_slam::cli;
+
+constexpr const char* kDescription =
     "info prints a summary whose last line is one line of JSON (landmarks, file_bytes,\n"
     "bytes_per_landmark, schema_version, colour_bins, next_id, bbox); export writes every\n"
     "landmark (id, stamps in ns, observations, weight, mean in m, covariance upper triangle in\n"
     "m^2, lambda, colour probabilities; JSON also display_rgb in [0, 1], the colour rviz shows)\n"
-    "to stdout or --out.\n";
+    "to stdout or --out.";
 
 // Shortest text that reads back as the same float (9 significant digits).
 std::string num(double v) {
@@ -36,26 +37,8 @@ std::string num(double v) {
   return buf;
 }
 
-// `text` as a JSON string literal.
-std::string quoted(const std::string& text) {
-  std::string out = "\"";
-  for (const char ch : text) {
-    if (ch == '"' || ch == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (static_cast<unsigned char>(ch) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(ch));
-      out += buf;
-    } else {
-      out += ch;
-    }
-  }
-  return out + "\"";
-}
-
-std::string vec3(const Eigen::Vector3d& v) {
-  return "[" + num(v.x()) + "," + num(v.y()) + "," + num(v.z()) + "]";
+cli::Json vec3(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
 }
 
 long long file_bytes(const std::string& path) {
@@ -70,18 +53,19 @@ int info(const std::string& path) {
   const signature_slam::Box3 box = map.bounds();
   std::cout << "map " << path << ": " << map.size() << " landmarks, " << bytes << " bytes, "
             << "colour bins " << map.colour_bins() << ", next id " << map.next_id() << "\n";
-  std::ostringstream json;
-  json << "{\"file\":" << quoted(path) << ",\"landmarks\":" << map.size()
-       << ",\"file_bytes\":" << bytes << ",\"bytes_per_landmark\":"
-       << (map.size() > 0 ? num(static_cast<double>(bytes) / static_cast<double>(map.size()))
-                          : "null")
-       << ",\"schema_version\":" << MapStore::kSchemaVersion
-       << ",\"colour_bins\":" << map.colour_bins() << ",\"next_id\":" << map.next_id()
-       << ",\"bbox\":"
-       << (map.size() > 0 ? "{\"min\":" + vec3(box.min) + ",\"max\":" + vec3(box.max) + "}"
-                          : "null")
-       << "}";
-  std::cout << json.str() << std::endl;
+  cli::Json json = {{"file", path},
+                    {"landmarks", map.size()},
+                    {"file_bytes", bytes},
+                    {"bytes_per_landmark", nullptr},
+                    {"schema_version", MapStore::kSchemaVersion},
+                    {"colour_bins", map.colour_bins()},
+                    {"next_id", map.next_id()},
+                    {"bbox", nullptr}};
+  if (map.size() > 0) {
+    json["bytes_per_landmark"] = static_cast<double>(bytes) / static_cast<double>(map.size());
+    json["bbox"] = {{"min", vec3(box.min)}, {"max", vec3(box.max)}};
+  }
+  cli::print_line(json);
   return 0;
 }
 
@@ -107,38 +91,39 @@ void write_csv(const MapStore& map, std::ostream& out) {
   }
 }
 
+// Floats as doubles: the JSON reads back as the stored float32 values.
 void write_json(const MapStore& map, std::ostream& out) {
-  out << "{\"schema_version\":" << MapStore::kSchemaVersion << ",\"landmarks\":[";
-  bool first = true;
+  cli::Json landmarks = cli::Json::array();
   for (const Landmark& lm : map.all()) {
-    out << (first ? "\n" : ",\n") << "{\"id\":" << lm.id << ",\"first_seen_ns\":" << lm.first_seen
-        << ",\"last_seen_ns\":" << lm.last_seen << ",\"observations\":" << lm.observations
-        << ",\"weight\":" << num(lm.weight) << ",\"mean\":" << vec3(lm.mean.cast<double>())
-        << ",\"covariance\":[";
-    for (int k = 0; k < 9; ++k) out << (k ? "," : "") << num(lm.covariance(k / 3, k % 3));
-    out << "],\"lambda\":" << num(lm.lambda) << ",\"colour_probs\":[";
-    for (Eigen::Index j = 0; j < lm.colour_probs.size(); ++j) {
-      out << (j ? "," : "") << num(lm.colour_probs[j]);
-    }
-    out << "],\"display_rgb\":"
-        << vec3(signature_slam::display_colour(lm.colour_probs).cast<double>()) << "}";
-    first = false;
+    cli::Json covariance = cli::Json::array();
+    for (int k = 0; k < 9; ++k) covariance.push_back(double{lm.covariance(k / 3, k % 3)});
+    cli::Json colour = cli::Json::array();
+    for (Eigen::Index j = 0; j < lm.colour_probs.size(); ++j)
+      colour.push_back(double{lm.colour_probs[j]});
+    landmarks.push_back(
+        {{"id", lm.id},
+         {"first_seen_ns", lm.first_seen},
+         {"last_seen_ns", lm.last_seen},
+         {"observations", lm.observations},
+         {"weight", double{lm.weight}},
+         {"mean", vec3(lm.mean.cast<double>())},
+         {"covariance", covariance},
+         {"lambda", double{lm.lambda}},
+         {"colour_probs", colour},
+         {"display_rgb", vec3(signature_slam::display_colour(lm.colour_probs).cast<double>())}});
   }
-  out << "\n]}\n";
+  const cli::Json json = {{"schema_version", MapStore::kSchemaVersion}, {"landmarks", landmarks}};
+  out << json.dump(0) << "\n";
 }
 
-int export_map(const std::string& path, const signature_slam::cli::Args& args) {
-  const std::string format = args.require("format");
-  if (format != "csv" && format != "json") {
-    throw std::invalid_argument("--format must be csv or json, not '" + format + "'");
-  }
+int export_map(const std::string& path, const std::string& format, const std::string& out_path) {
   const MapStore map = MapStore::load(path);
   std::ofstream file;
-  if (args.has("out")) {
-    file.open(args.get("out"));
-    if (!file) throw std::runtime_error("cannot write " + args.get("out"));
+  if (!out_path.empty()) {
+    file.open(out_path);
+    if (!file) throw std::runtime_error("cannot write " + out_path);
   }
-  std::ostream& out = args.has("out") ? file : std::cout;
+  std::ostream& out = !out_path.empty() ? file : std::cout;
   if (format == "csv") {
     write_csv(map, out);
   } else {
@@ -152,23 +137,18 @@ int export_map(const std::string& path, const signature_slam::cli::Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return signature_slam::cli::run_tool("map_tool", [&] {
-    const signature_slam::cli::Args args(argc, argv, {});
-    if (args.help()) {
-      std::cout << kUsage;
-      return 0;
-    }
-    const auto& words = args.positional();
-    if (words.size() != 2)
-      throw std::invalid_argument("expected a command and a FILE\n" + std::string(kUsage));
-    if (words[0] == "info") {
-      args.allow_only({});
-      return info(words[1]);
-    }
-    if (words[0] == "export") {
-      args.allow_only({"format", "out"});
-      return export_map(words[1], args);
-    }
-    throw std::invalid_argument("unknown command '" + words[0] + "'\n" + kUsage);
+  CLI::App app(kDescription, "map_tool");
+  app.require_subcommand(1);
+  std::string path, format, out;
+  CLI::App* info_cmd = app.add_subcommand("info", "summary; the last line is one JSON object");
+  info_cmd->add_option("FILE", path, "map file")->required();
+  CLI::App* export_cmd = app.add_subcommand("export", "every landmark's signature");
+  export_cmd->add_option("FILE", path, "map file")->required();
+  export_cmd->add_option("--format", format, "csv or json")
+      ->required()
+      ->check(CLI::IsMember({"csv", "json"}));
+  export_cmd->add_option("--out", out, "file to write (default: stdout)");
+  return cli::run_tool(app, argc, argv, [&] {
+    return info_cmd->parsed() ? info(path) : export_map(path, format, out);
   });
 }

@@ -13,27 +13,15 @@
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: simulate_sequence --out DIR [--config YAML] [--seed N] [--frames N]\n"
-    "  --out DIR      folder to write (created if missing)\n"
-    "  --config YAML  config file; its 'simulator' section is used (default: built-in defaults)\n"
-    "  --seed N       random seed (default 1)\n"
-    "  --frames N     write only the first N frames (default: laps x frames_per_lap)\n"
-    "Writes frame_NNNNNN.pcd, groundtruth.txt, odometry.txt and objects.txt into DIR.\n";
+constexpr const char* kDescription =
+    "Writes a simulated Kinect sequence: frame_NNNNNN.pcd, groundtruth.txt, odometry.txt and\n"
+    "objects.txt into DIR.";
 
-unsigned long long parse_count(const std::string& name, const std::string& text) {
-  std::size_t used = 0;
-  unsigned long long value = 0;
-  try {
-    value = std::stoull(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || text[0] == '-')
-    throw std::invalid_argument("--" + name + " expects a non-negative integer, got '" + text +
-                                "'");
-  return value;
-}
+struct Options {
+  std::string out, config;
+  unsigned long long seed = 1;
+  long long frames = -1;
+};
 
 void write_objects(const std::string& path, const signature_slam::Scene& scene) {
   std::ofstream out(path);
@@ -48,23 +36,15 @@ void write_objects(const std::string& path, const signature_slam::Scene& scene) 
   }
 }
 
-int run(int argc, char** argv) {
+int run(const Options& o) {
   using namespace signature_slam;
-  const cli::Args args(argc, argv, {});
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  args.allow_only({"out", "config", "seed", "frames"});
-  if (!args.positional().empty())
-    throw std::invalid_argument("unexpected argument '" + args.positional().front() + "'");
-  const std::string out_dir = args.require("out");
+  const std::string& out_dir = o.out;
   SimulatorConfig cfg;
-  if (args.has("config")) load_config(YamlParamSource::from_file(args.get("config")), cfg);
-  Rng rng(parse_count("seed", args.get("seed", "1")));
+  if (!o.config.empty()) load_config(YamlParamSource::from_file(o.config), cfg);
+  Rng rng(static_cast<Rng::result_type>(o.seed));
   Simulator sim(cfg, rng);
-  const auto limit = args.has("frames") ? parse_count("frames", args.get("frames"))
-                                        : static_cast<unsigned long long>(sim.frame_count());
+  const auto limit = o.frames >= 0 ? static_cast<unsigned long long>(o.frames)
+                                   : static_cast<unsigned long long>(sim.frame_count());
   std::filesystem::create_directories(out_dir);
   write_objects(out_dir + "/objects.txt", sim.scene());
   Trajectory truth, odom;
@@ -86,5 +66,12 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return signature_slam::cli::run_tool("simulate_sequence", [&] { return run(argc, argv); });
+  CLI::App app(kDescription, "simulate_sequence");
+  Options o;
+  app.add_option("--out", o.out, "folder to write (created if missing)")->required();
+  app.add_option("--config", o.config, "YAML file; its 'simulator' section is used");
+  signature_slam::cli::number(app, "--seed", o.seed, "random seed");
+  signature_slam::cli::number(app, "--frames", o.frames,
+                              "write only the first N frames (-1: laps x frames_per_lap)");
+  return signature_slam::cli::run_tool(app, argc, argv, [&] { return run(o); });
 }
