@@ -3,6 +3,9 @@
 // files with the file named, and atomic saves that an exception cannot break.
 #include <gtest/gtest.h>
 #include <stdlib.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -15,6 +18,7 @@
 #include <vector>
 
 #include "common/random_landmarks.hpp"
+#include "signature_slam/matching/map_file.hpp"
 #include "signature_slam/matching/map_store.hpp"
 
 namespace signature_slam {
@@ -324,6 +328,67 @@ TEST_F(MapStoreTest, InterruptedSaveLeavesThePreviousFileLoadable) {
   bigger.save(path("map.db"), [&](double f) { last = f; });
   EXPECT_EQ(last, 1.0);
   EXPECT_EQ(MapStore::load(path("map.db")).size(), 1000u);
+}
+
+TEST_F(MapStoreTest, SaveThroughASymbolicLinkKeepsTheLinkAndWritesItsTarget) {
+  fs::create_directory(dir_ / "maps");
+  random_map(5, 12).save(path("maps/room.db"));
+  fs::create_symlink("maps/room.db", dir_ / "current.db");
+  random_map(7, 13).save(path("current.db"));
+  EXPECT_TRUE(fs::is_symlink(dir_ / "current.db"));
+  EXPECT_EQ(fs::read_symlink(dir_ / "current.db"), fs::path("maps/room.db"));
+  EXPECT_EQ(MapStore::load(path("maps/room.db")).size(), 7u);
+  // A link to a file that does not exist yet creates that file.
+  fs::create_symlink("maps/new.db", dir_ / "next.db");
+  random_map(3, 14).save(path("next.db"));
+  EXPECT_TRUE(fs::is_symlink(dir_ / "next.db"));
+  EXPECT_EQ(MapStore::load(path("maps/new.db")).size(), 3u);
+  // Only the maps are left: no temporary beside the link or the target.
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_ / "maps"), fs::directory_iterator()), 2);
+}
+
+TEST_F(MapStoreTest, SaveKeepsThePermissionsOfTheFileItReplaces) {
+  random_map(5, 15).save(path("map.db"));
+  ASSERT_EQ(::chmod(path("map.db").c_str(), 0600), 0);
+  random_map(6, 16).save(path("map.db"));
+  struct stat st {};
+  ASSERT_EQ(::stat(path("map.db").c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 07777, 0600u);
+  ASSERT_EQ(::chmod(path("map.db").c_str(), 0640), 0);
+  random_map(7, 17).save(path("map.db"));
+  ASSERT_EQ(::stat(path("map.db").c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 07777, 0640u);
+}
+
+// The pid of a process that has exited (and been reaped).
+pid_t dead_pid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return child;
+}
+
+TEST_F(MapStoreTest, TemporariesOfAKilledSaveAreRemovedThoseOfLiveProcessesKept) {
+  random_map(5, 18).save(path("map.db"));
+  const std::string dead = std::to_string(dead_pid());
+  const std::string alive = std::to_string(::getpid());
+  for (const std::string name : {"map.db.tmp." + dead + ".0", "map.db.tmp." + dead + ".0-journal",
+                                 "map.db.tmp." + alive + ".3", "other.db.tmp." + dead + ".0",
+                                 "map.db.tmp.notapid"})
+    write_bytes(path(name), {'x'});
+  const std::vector<std::string> removed = remove_stale_map_temporaries(path("map.db"));
+  EXPECT_EQ(removed.size(), 2u);
+  EXPECT_FALSE(fs::exists(path("map.db.tmp." + dead + ".0")));
+  EXPECT_FALSE(fs::exists(path("map.db.tmp." + dead + ".0-journal")));
+  EXPECT_TRUE(fs::exists(path("map.db.tmp." + alive + ".3")));
+  EXPECT_TRUE(fs::exists(path("other.db.tmp." + dead + ".0")));
+  EXPECT_TRUE(fs::exists(path("map.db.tmp.notapid")));
+  EXPECT_EQ(MapStore::load(path("map.db")).size(), 5u);
+  // Through a link, the temporaries beside its target are the ones looked at.
+  fs::create_symlink("map.db", dir_ / "link.db");
+  write_bytes(path("map.db.tmp." + dead + ".1"), {'x'});
+  EXPECT_EQ(remove_stale_map_temporaries(path("link.db")).size(), 1u);
 }
 
 }  // namespace
