@@ -26,11 +26,14 @@ find_package(SQLite3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(PNG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # the tools' JSON output
+find_package(CLI11 CONFIG REQUIRED)     # the tools' command lines
 
 # What the ROS glue's headers need (exported to dependents), and what only our executables use.
-set(SIGNATURE_SLAM_ROS_DEPS roscpp rosbag tf2_ros tf2_eigen sensor_msgs geometry_msgs nav_msgs
-                            visualization_msgs std_srvs)
-set(SIGNATURE_SLAM_ROS_PRIVATE_DEPS tf2_msgs)
+set(SIGNATURE_SLAM_ROS_DEPS roscpp rosbag tf2 tf2_ros tf2_eigen tf2_msgs sensor_msgs geometry_msgs
+                            nav_msgs visualization_msgs std_srvs message_filters)
+set(SIGNATURE_SLAM_ROS_PRIVATE_DEPS image_transport diagnostic_updater diagnostic_msgs nodelet
+                                    pluginlib)
 if(NOT SIGNATURE_SLAM_CORE_ONLY)
   find_package(catkin REQUIRED COMPONENTS ${SIGNATURE_SLAM_ROS_DEPS} ${SIGNATURE_SLAM_ROS_PRIVATE_DEPS})
   # The libraries are exported twice from one config file: catkin's variables

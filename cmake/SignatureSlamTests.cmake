@@ -80,12 +80,20 @@ endif()
 if(NOT SIGNATURE_SLAM_CORE_ONLY)
   # Tests of the ROS glue link the ROS library.
   signature_slam_unit_test(ros/test_cloud_msg signature_slam_ros)
+  signature_slam_unit_test(ros/test_map_keeper signature_slam_ros)
+  signature_slam_unit_test(ros/test_node_status signature_slam_ros)
+  signature_slam_unit_test(ros/test_rgbd_sync signature_slam_ros)
 
   # A separate CMake project that links the package as a user would, configured, built and run
   # by the test suite (test/consumer/run_consumer_test.sh).
   add_test(NAME consumer_project
            COMMAND bash ${PROJECT_SOURCE_DIR}/test/consumer/run_consumer_test.sh
                    ${CATKIN_DEVEL_PREFIX} ${CMAKE_CURRENT_BINARY_DIR}/consumer_build)
+  # The install space on its own (test/install): tools, process_bag, nodelet plugin, slam.launch.
+  add_test(NAME install_space
+           COMMAND bash ${PROJECT_SOURCE_DIR}/test/install/install_space_test.sh ${CMAKE_BINARY_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/install_space)
+  set_tests_properties(install_space PROPERTIES TIMEOUT 600)
   # rviz under Xvfb shows the landmarks (test/rviz; the screenshot stays in the build folder).
   add_test(NAME rviz_screenshot
            COMMAND bash ${PROJECT_SOURCE_DIR}/test/rviz/rviz_screenshot_test.sh
@@ -106,7 +114,8 @@ if(NOT SIGNATURE_SLAM_CORE_ONLY)
   set_tests_properties(benchmark_smoke PROPERTIES TIMEOUT 600 ENVIRONMENT
                        "PATH=${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}:$ENV{PATH}")
   find_package(rostest REQUIRED)
-  foreach(launch loop.test node.test)
-    add_rostest(${PROJECT_SOURCE_DIR}/test/rostest/${launch} DEPENDENCIES signature_slam_ros)
+  foreach(launch images.test loop.test node.test nodelet.test robustness.test)
+    add_rostest(${PROJECT_SOURCE_DIR}/test/rostest/${launch}
+                DEPENDENCIES signature_slam_ros signature_slam_nodelet)
   endforeach()
 endif()

@@ -71,7 +71,16 @@ ros:
   odom_frame: odom                                    # frame: odometry (tf odom -> base_frame)
   base_frame: base_link                               # frame: the robot base (tf base_frame -> cloud frame: camera extrinsics)
   map_path: ""                                        # file: SQLite map, loaded at start if it exists, saved at exit and on ~save_map
-  tf_timeout: 0.1                                     # s: how long a frame waits for its transforms before it is skipped
+  mode: mapping                                       # name: "mapping" or "localization" (the map is used, not changed)
+  tf_timeout: 0.1                                     # s (wall clock): how long a frame waits for its transforms before it is skipped, <= 10
+  tf_rate: 20.0                                       # Hz: rate of the map -> odom broadcast (identity until the first estimate)
+  tf_tolerance: 0.1                                   # s: map -> odom is stamped now + this (as amcl's transform_tolerance)
+  sync_queue: 10                                      # messages: per input kept while pairing depth, colour and camera_info; input "images"
+  sync_slop: 0.02                                     # s: largest stamp spread of a paired depth/colour/camera_info set; input "images"
+  input_timeout: 5.0                                  # s (wall clock): no input this long is warned (naming the topic) and a diagnostics warning
+  autosave_period: 60.0                               # s (wall clock): the worker saves the map to map_path this often; 0 = off
+  save_after_reset: false                             # switch: after ~reset, may the exit save and autosave replace the map file of the earlier session
+  diagnostics_window: 30                              # frames: /diagnostics gives each stage's median time over the latest this many
   path_max_poses: 10000                               # poses: the ~path message keeps the latest this many
 features:
   min_depth: 0.3            # m, points with sensor depth z below are dropped

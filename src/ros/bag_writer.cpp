@@ -1,9 +1,13 @@
 #include "signature_slam/ros/bag_writer.hpp"
 
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/image_encodings.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_msgs/TFMessage.h>
 
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 #include "signature_slam/ros/cloud_msg.hpp"
@@ -27,6 +31,46 @@ BagWriter::~BagWriter() {
 void BagWriter::write_cloud(const std::string& topic, const RawCloud& cloud) {
   const sensor_msgs::PointCloud2 msg = to_message(cloud);
   bag_.write(topic, msg.header.stamp, msg);
+}
+
+void BagWriter::write_images(const ImageTopics& topics, const RawCloud& cloud,
+                             const PinholeIntrinsics& k) {
+  if (cloud.height < 2 || std::size_t{cloud.width} * cloud.height != cloud.size()) {
+    throw std::invalid_argument("write_images: the cloud is not organised (an image of points)");
+  }
+  std_msgs::Header header;
+  header.frame_id = cloud.frame_id;
+  header.stamp.fromNSec(static_cast<std::uint64_t>(cloud.stamp_ns));
+  sensor_msgs::Image depth;
+  depth.header = header;
+  depth.width = cloud.width;
+  depth.height = cloud.height;
+  depth.encoding = sensor_msgs::image_encodings::TYPE_32FC1;
+  depth.step = cloud.width * 4;
+  depth.data.resize(std::size_t{depth.step} * depth.height);
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    std::memcpy(&depth.data[4 * i], &cloud.xyz[3 * i + 2], sizeof(float));
+  bag_.write(topics.depth, header.stamp, depth);
+  if (cloud.has_colour()) {
+    sensor_msgs::Image colour;
+    colour.header = header;
+    colour.width = cloud.width;
+    colour.height = cloud.height;
+    colour.encoding = sensor_msgs::image_encodings::RGB8;
+    colour.step = cloud.width * 3;
+    colour.data = cloud.rgb;
+    bag_.write(topics.colour, header.stamp, colour);
+  }
+  sensor_msgs::CameraInfo info;
+  info.header = header;
+  info.width = cloud.width;
+  info.height = cloud.height;
+  info.distortion_model = "plumb_bob";
+  info.D.assign(5, 0.0);
+  info.K = {k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0};
+  info.R = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
+  info.P = {k.fx, 0.0, k.cx, 0.0, 0.0, k.fy, k.cy, 0.0, 0.0, 0.0, 1.0, 0.0};
+  bag_.write(topics.info, header.stamp, info);
 }
 
 void BagWriter::write_transform(const std::string& parent, const std::string& child,

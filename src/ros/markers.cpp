@@ -38,15 +38,17 @@ visualization_msgs::Marker ellipsoid_marker(const Landmark& lm, const std::strin
   return m;
 }
 
+// The id in white above the landmark's ellipsoid, large enough to read in a room-sized view.
 visualization_msgs::Marker id_marker(const Landmark& lm, const std::string& frame,
                                      const ros::Time& stamp) {
   visualization_msgs::Marker m = base_marker("ids", lm.id, frame, stamp);
   m.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
   m.text = std::to_string(lm.id);
+  const Ellipsoid e = ellipsoid_from_covariance(lm.covariance.cast<double>(), 2.0, 0.01);
   m.pose.position = tf2::toMsg(Eigen::Vector3d(lm.mean.cast<double>()));
-  m.pose.position.z += 0.1;
+  m.pose.position.z += 0.5 * e.diameters.maxCoeff() + 0.15;
   m.pose.orientation.w = 1.0;
-  m.scale.z = 0.08;
+  m.scale.z = 0.2;
   m.color.r = m.color.g = m.color.b = 1.0f;
   m.color.a = 1.0f;
   return m;

@@ -6,6 +6,12 @@
 namespace signature_slam::ros_glue {
 namespace {
 
+// Private parameters that ROS libraries read themselves: image_transport's transport hint and
+// diagnostic_updater's publishing period.
+bool ros_convention(const std::string& name) {
+  return name == "image_transport" || name == "diagnostic_period";
+}
+
 // Top-level names under the node's private namespace ("~features/leaf" -> "features").
 std::vector<std::string> private_sections(const ros::NodeHandle& pnh) {
   std::vector<std::string> names;
@@ -16,6 +22,7 @@ std::vector<std::string> private_sections(const ros::NodeHandle& pnh) {
     if (name.rfind(prefix, 0) != 0) continue;
     const std::string rest = name.substr(prefix.size());
     const std::string section = rest.substr(0, rest.find('/'));
+    if (ros_convention(section)) continue;
     if (std::find(names.begin(), names.end(), section) == names.end()) names.push_back(section);
   }
   return names;
