@@ -4,111 +4,144 @@
 #include <filesystem>
 
 #include "cli.hpp"
+#include "json.hpp"
 #include "signature_slam/io/pcd_io.hpp"
 #include "signature_slam/io/rgbd_sequence.hpp"
 #include "signature_slam/ros/bag_writer.hpp"
 
 namespace {
 
-constexpr const char* kUsage =
-    R"(usage: make_bag (--pcd-dir DIR | --slambook DIR) --out FILE.bag [options]
+using signature_slam::StampNs;
+namespace cli = signature_slam::cli;
 
-Builds a bag from real recorded frames, a PointCloud2 per frame in the camera's optical frame.
-  --pcd-dir DIR: every DIR/*.pcd in name order (a still camera): identity odometry
-                 (odom -> base) on /tf.
-  --slambook DIR: an RGB-D folder (color/N.png, depth/N.pgm in mm, pose.txt camera-to-world);
-                 the poses, relative to the first one, become odometry on /tf (the camera held by
-                 hand: base = camera).
-Both write an identity base -> camera transform on /tf_static.
+constexpr const char* kDescription =
+    "Builds a bag from real recorded frames, a PointCloud2 per frame in the camera's optical "
+    "frame.\n"
+    "  --pcd-dir DIR: every DIR/*.pcd in name order (a still camera): identity odometry\n"
+    "                 (odom -> base) on /tf.\n"
+    "  --slambook DIR: an RGB-D folder (color/N.png, depth/N.pgm in mm, pose.txt camera-to-world)\n"
+    "                 whose poses, relative to the first one, become odometry on /tf (the camera\n"
+    "                 held by hand, the base moving with it).\n"
+    "Both write base -> camera on /tf_static as a Kinect mounted level on a robot: the base\n"
+    "x forward, z up (REP 103), the optical frame z forward, x right, y down, --camera-height\n"
+    "above the base. --images writes, for --slambook, depth (32FC1, m), colour (rgb8) and\n"
+    "camera_info in place of the cloud (the node's and process_bag's input 'images').";
 
-options:
-  --out FILE.bag         bag to write (written to FILE.bag.tmp, renamed when complete)
-  --pcd-dir DIR          a folder of PCD files
-  --prefix TEXT          with --pcd-dir: only the files whose name starts with TEXT
-  --slambook DIR         an RGB-D folder
-  --rate HZ              frame rate of the stamps (default 4 for PCDs, 1 for slambook)
-  --topic NAME           cloud topic (default /camera/depth_registered/points)
-  --odom-frame NAME      default odom
-  --base-frame NAME      default base_link
-  --camera-frame NAME    default camera_rgb_optical_frame
-)";
-
-struct Frames {
-  std::string topic, odom, base, camera;
+struct Options {
+  std::string out, pcd_dir, prefix, slambook;
+  double rate = 0.0;  // Hz; 0: 4 for PCDs, 1 for slambook
+  double camera_height = 0.0;
+  bool images = false;
+  std::string topic = "/camera/depth_registered/points";
+  std::string depth_topic = "/camera/depth_registered/image_raw";
+  std::string colour_topic = "/camera/rgb/image_rect_color";
+  std::string info_topic = "/camera/rgb/camera_info";
+  std::string odom = "odom", base = "base_link", camera = "camera_rgb_optical_frame";
 };
 
-signature_slam::StampNs stamp_of(std::size_t i, double rate) {
+void add_options(CLI::App& app, Options& o) {
+  app.add_option("--out", o.out, "bag to write (written to FILE.bag.tmp, renamed when complete)")
+      ->required();
+  auto* pcd = app.add_option("--pcd-dir", o.pcd_dir, "a folder of PCD files");
+  app.add_option("--prefix", o.prefix, "with --pcd-dir: only the files whose name starts so");
+  auto* slambook = app.add_option("--slambook", o.slambook, "an RGB-D folder (slambook layout)");
+  pcd->excludes(slambook);
+  cli::number(app, "--rate", o.rate, "Hz, frame rate of the stamps (0: 4 for PCDs, 1 for slambook)")
+      ->check(CLI::NonNegativeNumber);
+  cli::number(app, "--camera-height", o.camera_height, "m, optical centre above the base");
+  app.add_flag("--images", o.images, "with --slambook: depth + colour + camera_info, no cloud");
+  app.add_option("--topic", o.topic, "cloud topic")->capture_default_str();
+  app.add_option("--depth-topic", o.depth_topic, "depth image topic")->capture_default_str();
+  app.add_option("--colour-topic", o.colour_topic, "colour image topic")->capture_default_str();
+  app.add_option("--info-topic", o.info_topic, "camera_info topic")->capture_default_str();
+  app.add_option("--odom-frame", o.odom, "odometry frame")->capture_default_str();
+  app.add_option("--base-frame", o.base, "robot base frame")->capture_default_str();
+  app.add_option("--camera-frame", o.camera, "optical frame of the clouds")->capture_default_str();
+}
+
+StampNs stamp_of(std::size_t i, double rate) {
   // Bags start at t = 1 s: tf treats a zero stamp as "latest".
-  return static_cast<signature_slam::StampNs>((1.0 + static_cast<double>(i) / rate) * 1e9);
+  return static_cast<StampNs>((1.0 + static_cast<double>(i) / rate) * 1e9);
 }
 
-double rate_of(const signature_slam::cli::Args& args, const char* fallback) {
-  const double rate = std::stod(args.get("rate", fallback));
-  if (!(rate > 0.0)) throw std::invalid_argument("--rate must be > 0");
-  return rate;
+// The optical frame (z forward, x right, y down) of a level camera on a z-up, x-forward base.
+Eigen::Isometry3d T_base_optical(double height) {
+  Eigen::Matrix3d axes;
+  axes.col(0) = -Eigen::Vector3d::UnitY();
+  axes.col(1) = -Eigen::Vector3d::UnitZ();
+  axes.col(2) = Eigen::Vector3d::UnitX();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = axes;
+  T.translation() = Eigen::Vector3d(0.0, 0.0, height);
+  return T;
 }
 
-void write_frame(signature_slam::ros_glue::BagWriter& bag, const Frames& names,
-                 signature_slam::RawCloud& cloud, const Eigen::Isometry3d& T_odom_base) {
-  cloud.frame_id = names.camera;
-  bag.write_transform(names.base, names.camera, Eigen::Isometry3d::Identity(), cloud.stamp_ns,
-                      true);
-  bag.write_transform(names.odom, names.base, T_odom_base, cloud.stamp_ns, false);
-  bag.write_cloud(names.topic, cloud);
+void write_frame(signature_slam::ros_glue::BagWriter& bag, const Options& o,
+                 signature_slam::RawCloud& cloud, const Eigen::Isometry3d& T_odom_base,
+                 const signature_slam::PinholeIntrinsics* images) {
+  cloud.frame_id = o.camera;
+  bag.write_transform(o.base, o.camera, T_base_optical(o.camera_height), cloud.stamp_ns, true);
+  bag.write_transform(o.odom, o.base, T_odom_base, cloud.stamp_ns, false);
+  if (images != nullptr) {
+    bag.write_images({o.depth_topic, o.colour_topic, o.info_topic}, cloud, *images);
+  } else {
+    bag.write_cloud(o.topic, cloud);
+  }
 }
 
-int write_pcds(const signature_slam::cli::Args& args, const Frames& names) {
-  const double rate = rate_of(args, "4");
+std::size_t write_pcds(const Options& o) {
   std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(args.require("pcd-dir")))
+  for (const auto& entry : std::filesystem::directory_iterator(o.pcd_dir))
     if (entry.path().extension() == ".pcd" &&
-        entry.path().filename().string().rfind(args.get("prefix"), 0) == 0)
+        entry.path().filename().string().rfind(o.prefix, 0) == 0)
       files.push_back(entry.path());
   std::sort(files.begin(), files.end());
-  if (files.empty()) throw std::invalid_argument(args.get("pcd-dir") + " holds no .pcd file");
-  signature_slam::ros_glue::BagWriter bag(args.require("out"));
+  if (files.empty()) throw std::invalid_argument(o.pcd_dir + " holds no .pcd file");
+  signature_slam::ros_glue::BagWriter bag(o.out);
   for (std::size_t i = 0; i < files.size(); ++i) {
     signature_slam::RawCloud cloud = signature_slam::load_pcd(files[i].string());
-    cloud.stamp_ns = stamp_of(i, rate);
-    write_frame(bag, names, cloud, Eigen::Isometry3d::Identity());
+    cloud.stamp_ns = stamp_of(i, o.rate > 0.0 ? o.rate : 4.0);
+    write_frame(bag, o, cloud, Eigen::Isometry3d::Identity(), nullptr);
   }
   bag.close();
-  std::printf("{\"bag\": \"%s\", \"frames\": %zu}\n", args.get("out").c_str(), files.size());
-  return 0;
+  return files.size();
 }
 
-int write_slambook(const signature_slam::cli::Args& args, const Frames& names) {
-  const double rate = rate_of(args, "1");
-  const signature_slam::RgbdSequence sequence(args.require("slambook"));
-  signature_slam::ros_glue::BagWriter bag(args.require("out"));
-  const Eigen::Isometry3d T_world_odom = sequence.frame(0).T_world_camera;
+std::size_t write_slambook(const Options& o) {
+  const signature_slam::PinholeIntrinsics intrinsics{518.0, 519.0, 325.5, 253.5};
+  const signature_slam::RgbdSequence sequence(o.slambook, intrinsics);
+  signature_slam::ros_glue::BagWriter bag(o.out);
+  const Eigen::Isometry3d T_base_camera = T_base_optical(o.camera_height);
+  const Eigen::Isometry3d T_world_base0 =
+      sequence.frame(0).T_world_camera * T_base_camera.inverse();
   for (std::size_t i = 0; i < sequence.size(); ++i) {
     signature_slam::RgbdFrame frame = sequence.frame(i);
-    frame.cloud.stamp_ns = stamp_of(i, rate);
-    write_frame(bag, names, frame.cloud, T_world_odom.inverse() * frame.T_world_camera);
+    frame.cloud.stamp_ns = stamp_of(i, o.rate > 0.0 ? o.rate : 1.0);
+    const Eigen::Isometry3d T_odom_base =
+        T_world_base0.inverse() * frame.T_world_camera * T_base_camera.inverse();
+    write_frame(bag, o, frame.cloud, T_odom_base, o.images ? &intrinsics : nullptr);
   }
   bag.close();
-  std::printf("{\"bag\": \"%s\", \"frames\": %zu}\n", args.get("out").c_str(), sequence.size());
+  return sequence.size();
+}
+
+int run(const Options& o) {
+  if (o.pcd_dir.empty() == o.slambook.empty()) {
+    throw std::invalid_argument("give one of --pcd-dir DIR or --slambook DIR (see --help)");
+  }
+  if (o.images && o.slambook.empty()) {
+    throw std::invalid_argument("--images needs --slambook (PCD files carry no intrinsics)");
+  }
+  const std::size_t frames = o.pcd_dir.empty() ? write_slambook(o) : write_pcds(o);
+  cli::print_line({{"bag", o.out}, {"frames", frames}});
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return signature_slam::cli::run_tool("make_bag", [&] {
-    const signature_slam::cli::Args args(argc, argv, {});
-    if (args.help()) {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    args.allow_only({"out", "pcd-dir", "prefix", "slambook", "rate", "topic", "odom-frame",
-                     "base-frame", "camera-frame"});
-    const Frames names{args.get("topic", "/camera/depth_registered/points"),
-                       args.get("odom-frame", "odom"), args.get("base-frame", "base_link"),
-                       args.get("camera-frame", "camera_rgb_optical_frame")};
-    if (args.has("pcd-dir") == args.has("slambook")) {
-      throw std::invalid_argument("give one of --pcd-dir DIR or --slambook DIR (see --help)");
-    }
-    return args.has("pcd-dir") ? write_pcds(args, names) : write_slambook(args, names);
-  });
+  CLI::App app(kDescription, "make_bag");
+  Options options;
+  add_options(app, options);
+  return cli::run_tool(app, argc, argv, [&] { return run(options); });
 }

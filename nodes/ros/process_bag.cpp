@@ -2,6 +2,8 @@
 // SlamDriver as the node, then writes the map, the trajectory and per-frame statistics.
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_msgs/TFMessage.h>
 #include <unistd.h>
@@ -9,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <optional>
 
 #include "cli.hpp"
@@ -17,6 +20,7 @@
 #include "signature_slam/common/yaml_params.hpp"
 #include "signature_slam/eval/association_evaluation.hpp"
 #include "signature_slam/ros/cloud_msg.hpp"
+#include "signature_slam/ros/rgbd_sync.hpp"
 #include "signature_slam/ros/ros_config.hpp"
 #include "signature_slam/ros/slam_driver.hpp"
 
@@ -25,33 +29,62 @@ namespace {
 using namespace signature_slam;
 using ros_glue::RosConfig;
 
-const char* const kUsage =
-    "usage: process_bag --bag FILE [--config YAML] [--cloud-topic T] [--map OUT.db]\n"
-    "                   [--trajectory OUT.txt] [--odometry OUT.txt] [--stats OUT.json]\n"
-    "  Runs the pipeline over every cloud of the bag (no roscore needed), with odometry and\n"
-    "  camera extrinsics from the bag's /tf and /tf_static. --config reads every section of a\n"
-    "  parameter file (config/default.yaml); --cloud-topic overrides ros/cloud_topic. Writes the\n"
-    "  map (SQLite), the trajectory of the base in the map frame (TUM: t x y z qx qy qz qw), the\n"
-    "  odometry's dead reckoning (T_odom_base, TUM) and per-frame statistics. The last line is "
-    "one\n"
-    "  JSON object with the run's figures; for clouds with a 'label' field (simulate_bag) it has\n"
-    "  the association scores too (association_evaluation.hpp).\n";
+const char* const kDescription =
+    "Runs the pipeline over every cloud of a bag (no roscore needed), with odometry and camera\n"
+    "extrinsics from the bag's /tf and /tf_static. --config reads every section of a parameter\n"
+    "file (config/default.yaml); the options below override its ros/ values. Writes the map\n"
+    "(SQLite), the trajectory of the base in the map frame (TUM: t x y z qx qy qz qw), the\n"
+    "odometry's dead reckoning (T_odom_base, TUM) and per-frame statistics (JSON). The last line\n"
+    "is one JSON object with the run's figures; for clouds with a 'label' field (simulate_bag) it\n"
+    "has the association scores too (association_evaluation.hpp).";
 
 struct Options {
+  std::string bag, config, input, map, trajectory, odometry, stats;
+  // Topics override the YAML's when given (an empty colour topic means none).
+  std::map<std::string, std::string> topics;
+  std::map<std::string, CLI::Option*> given;
+};
+
+void add_options(CLI::App& app, Options& o) {
+  app.add_option("--bag", o.bag, "bag to read")->required();
+  app.add_option("--config", o.config, "YAML parameter file (every section)");
+  app.add_option("--input", o.input, "cloud or images (overrides ros/input)")
+      ->check(CLI::IsMember({"cloud", "images"}));
+  for (const char* name : {"cloud", "depth", "colour", "info"}) {
+    const std::string key = std::string(name) + "_topic";
+    o.given[key] =
+        app.add_option("--" + std::string(name) + "-topic", o.topics[key],
+                       "overrides ros/" + key + (key == "colour_topic" ? " (\"\": none)" : ""));
+  }
+  app.add_option("--map", o.map, "map to write (SQLite)");
+  app.add_option("--trajectory", o.trajectory, "TUM trajectory of the base in the map frame");
+  app.add_option("--odometry", o.odometry, "TUM dead reckoning of the odometry (T_odom_base)");
+  app.add_option("--stats", o.stats, "per-frame statistics (JSON array)");
+}
+
+struct Settings {
   PipelineConfig pipeline;
   RosConfig ros;
 };
 
-Options read_options(const cli::Args& args) {
-  Options options;
-  if (args.has("config")) {
-    const YamlParamSource source = YamlParamSource::from_file(args.get("config"));
-    ros_glue::require_known_sections(source.sections(), "", args.get("config"));
-    options.pipeline = load_pipeline_config(source);
-    load_config(source, options.ros);
+Settings read_settings(const Options& o) {
+  Settings settings;
+  if (!o.config.empty()) {
+    const YamlParamSource source = YamlParamSource::from_file(o.config);
+    ros_glue::require_known_sections(source.sections(), "", o.config);
+    settings.pipeline = load_pipeline_config(source);
+    load_config(source, settings.ros);
   }
-  if (args.has("cloud-topic")) options.ros.cloud_topic = args.get("cloud-topic");
-  return options;
+  if (!o.input.empty()) settings.ros.input = o.input;
+  const auto topic = [&](const std::string& key, std::string& value) {
+    if (o.given.at(key)->count() > 0) value = o.topics.at(key);
+  };
+  topic("cloud_topic", settings.ros.cloud_topic);
+  topic("depth_topic", settings.ros.depth_topic);
+  topic("colour_topic", settings.ros.colour_topic);
+  topic("info_topic", settings.ros.info_topic);
+  settings.ros.validate();
+  return settings;
 }
 
 std::string topics_of(const rosbag::Bag& bag) {
@@ -66,6 +99,7 @@ std::string topics_of(const rosbag::Bag& bag) {
 // Every transform of the bag, for lookups at any stamp of the recording.
 std::unique_ptr<tf2::BufferCore> read_tf(const rosbag::Bag& bag) {
   rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static"}));
+  if (view.size() == 0) return std::make_unique<tf2::BufferCore>();
   const ros::Duration length = view.getEndTime() - view.getBeginTime();
   auto buffer = std::make_unique<tf2::BufferCore>(length + ros::Duration(10.0));
   for (const rosbag::MessageInstance& m : view) {
@@ -87,126 +121,210 @@ void progress(std::size_t done, std::size_t total, double seconds, std::size_t l
   if (done == total) std::fputc('\n', stderr);
 }
 
-// Clouds with ground-truth labels (simulated bags) are scored for association as they pass.
-void run_bag(const rosbag::Bag& bag, const std::string& topic, ros_glue::SlamDriver& driver,
-             std::optional<AssociationScorer>& scorer) {
-  const auto tf = read_tf(bag);
-  rosbag::View view(bag, rosbag::TopicQuery(topic));
-  const Stopwatch clock;
-  std::size_t done = 0;
-  for (const rosbag::MessageInstance& m : view) {
-    ++done;
-    const auto msg = m.instantiate<sensor_msgs::PointCloud2>();
+// Runs the driver on each frame of a bag; clouds with ground-truth labels (simulated bags) are
+// scored for association as they pass.
+class BagRun {
+ public:
+  BagRun(const rosbag::Bag& bag, ros_glue::SlamDriver& driver)
+      : tf_(read_tf(bag)), driver_(driver) {}
+
+  void frame(const RawCloud& cloud, std::size_t bytes) {
     std::string why;
+    const auto report = driver_.process(cloud, bytes, *tf_, why);
+    if (!report) {
+      skipped(why);
+    } else if (!cloud.labels.empty()) {
+      if (!scorer_) scorer_.emplace();
+      scorer_->add(cloud, *report);
+    }
+  }
+  void skipped(const std::string& why) const {
+    std::fprintf(stderr, "process_bag: frame %zu skipped: %s\n", index_, why.c_str());
+  }
+  // Counts an input message (a cloud, or a depth image) and shows the progress.
+  void next(std::size_t total) {
+    ++index_;
+    const Pipeline* p = driver_.pipeline();
+    progress(index_, total, clock_.ms() / 1e3, p == nullptr ? 0 : p->map().size());
+  }
+  const std::optional<AssociationScorer>& scorer() const { return scorer_; }
+
+ private:
+  std::unique_ptr<tf2::BufferCore> tf_;
+  ros_glue::SlamDriver& driver_;
+  std::optional<AssociationScorer> scorer_;
+  std::size_t index_ = 0;
+  const Stopwatch clock_;
+};
+
+void run_clouds(const rosbag::Bag& bag, const RosConfig& ros, BagRun& run) {
+  rosbag::View view(bag, rosbag::TopicQuery(ros.cloud_topic));
+  for (const rosbag::MessageInstance& m : view) {
     try {
+      const auto msg = m.instantiate<sensor_msgs::PointCloud2>();
       if (!msg) throw std::invalid_argument("not a sensor_msgs/PointCloud2 message");
-      const RawCloud cloud = ros_glue::from_message(*msg);
-      const auto report = driver.process(cloud, m.size(), *tf, why);
-      if (!report) {
-        std::fprintf(stderr, "process_bag: frame %zu skipped: %s\n", done, why.c_str());
-      } else if (!cloud.labels.empty()) {
-        if (!scorer) scorer.emplace();
-        scorer->add(cloud, *report);
+      run.frame(ros_glue::from_message(*msg), m.size());
+    } catch (const std::exception& e) {
+      run.skipped(e.what());
+    }
+    run.next(view.size());
+  }
+}
+
+template <class M>
+boost::shared_ptr<M const> instance(const rosbag::MessageInstance& m) {
+  const auto msg = m.instantiate<M>();
+  if (!msg) {
+    throw std::invalid_argument("message on " + m.getTopic() + " is a " + m.getDataType() +
+                                ", not a " + ros::message_traits::DataType<M>::value());
+  }
+  return msg;
+}
+
+// Depth, colour and camera_info through the node's pairing (RgbdSync), in the bag's order.
+void run_images(const rosbag::Bag& bag, const RosConfig& ros, BagRun& run) {
+  ros_glue::RgbdSync sync(
+      !ros.colour_topic.empty(), ros.sync_queue, ros.sync_slop,
+      [&](const sensor_msgs::ImageConstPtr& depth, const sensor_msgs::ImageConstPtr& colour,
+          const sensor_msgs::CameraInfoConstPtr& info) {
+        const std::size_t bytes = depth->data.size() + (colour ? colour->data.size() : 0);
+        try {
+          run.frame(ros_glue::from_images(*depth, colour.get(), *info), bytes);
+        } catch (const std::exception& e) {
+          run.skipped(e.what());
+        }
+      });
+  std::vector<std::string> topics{ros.depth_topic, ros.info_topic};
+  if (sync.with_colour()) topics.push_back(ros.colour_topic);
+  rosbag::View view(bag, rosbag::TopicQuery(topics));
+  const std::size_t depth_images = rosbag::View(bag, rosbag::TopicQuery(ros.depth_topic)).size();
+  for (const rosbag::MessageInstance& m : view) {
+    try {
+      if (m.getTopic() == ros.depth_topic) {
+        run.next(depth_images);
+        sync.add_depth(instance<sensor_msgs::Image>(m));
+      } else if (m.getTopic() == ros.info_topic) {
+        sync.add_info(instance<sensor_msgs::CameraInfo>(m));
+      } else {
+        sync.add_colour(instance<sensor_msgs::Image>(m));
       }
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "process_bag: frame %zu skipped: %s\n", done, e.what());
+      run.skipped(e.what());
     }
-    const Pipeline* p = driver.pipeline();
-    progress(done, view.size(), clock.ms() / 1e3, p == nullptr ? 0 : p->map().size());
   }
 }
 
 void write_stats(const std::string& path, const RunStatistics& stats) {
   std::ofstream out(path);
   out << "[\n";
-  for (std::size_t i = 0; i < stats.frames().size(); ++i) {
-    const FrameStats& f = stats.frames()[i];
-    cli::JsonObject row, ms;
-    for (const auto& [stage, value] : f.ms) ms.add(stage, value);
-    row.add("stamp", static_cast<double>(f.stamp_ns) * 1e-9).add("input_points", f.input_points);
-    row.add("output_points", f.output_points).add("clusters", f.clusters).add("mapped", f.mapped);
-    row.add("new_landmarks", f.new_landmarks).add("matched", f.matched);
-    row.add("absorbed", f.absorbed).add("gated", f.gated);
-    row.add("landmarks", f.landmarks).add("raw_bytes", f.raw_bytes).add("ms", ms);
-    out << "  " << row.str() << (i + 1 < stats.frames().size() ? ",\n" : "\n");
+  for (const FrameStats& f : stats.frames()) {
+    cli::Json row;
+    row["stamp"] = static_cast<double>(f.stamp_ns) * 1e-9;
+    row["stamp_ns"] = f.stamp_ns;
+    row["input_points"] = f.input_points;
+    row["output_points"] = f.output_points;
+    row["clusters"] = f.clusters;
+    row["mapped"] = f.mapped;
+    row["new_landmarks"] = f.new_landmarks;
+    row["matched"] = f.matched;
+    row["absorbed"] = f.absorbed;
+    row["gated"] = f.gated;
+    row["landmarks"] = f.landmarks;
+    row["raw_bytes"] = f.raw_bytes;
+    row["ms"] = f.ms;
+    out << "  " << row.dump() << (&f != &stats.frames().back() ? ",\n" : "\n");
   }
   out << "]\n";
   if (!out) throw std::runtime_error(path + ": cannot write the statistics");
 }
 
-cli::JsonObject summary(const ros_glue::SlamDriver& driver, std::size_t map_bytes,
-                        const std::optional<AssociationScorer>& scorer) {
+cli::Json summary(const ros_glue::SlamDriver& driver, std::size_t map_bytes,
+                  const std::optional<AssociationScorer>& scorer) {
   const RunStatistics& stats = driver.statistics();
   const std::size_t landmarks = driver.pipeline() ? driver.pipeline()->map().size() : 0;
-  cli::JsonObject ms;
-  for (const auto& [stage, p] : stats.stage_ms()) {
-    cli::JsonObject q;
-    ms.add(stage, q.add("median", p.median).add("p95", p.p95));
-  }
-  cli::JsonObject out;
-  out.add("frames", stats.frames().size()).add("skipped_frames", driver.skipped());
-  out.add("input_points_mean", stats.mean_input_points());
-  out.add("downsampled_points_mean", stats.mean_output_points());
-  out.add("clusters_per_frame", stats.mean_clusters()).add("landmarks", landmarks);
-  out.add("map_bytes", map_bytes);
-  out.add("bytes_per_landmark",
-          landmarks ? static_cast<double>(map_bytes) / static_cast<double>(landmarks) : 0.0);
-  out.add(
-      "compression_ratio",
-      map_bytes ? static_cast<double>(stats.raw_bytes()) / static_cast<double>(map_bytes) : 0.0);
-  out.add("ms", ms);
+  cli::Json ms = cli::Json::object();
+  for (const auto& [stage, p] : stats.stage_ms())
+    ms[stage] = {{"median", p.median}, {"p95", p.p95}};
+  cli::Json out;
+  out["frames"] = stats.frames().size();
+  out["skipped_frames"] = driver.skipped();
+  out["input_points_mean"] = stats.mean_input_points();
+  out["downsampled_points_mean"] = stats.mean_output_points();
+  out["clusters_per_frame"] = stats.mean_clusters();
+  out["landmarks"] = landmarks;
+  out["map_bytes"] = map_bytes;
+  out["bytes_per_landmark"] =
+      landmarks ? static_cast<double>(map_bytes) / static_cast<double>(landmarks) : 0.0;
+  out["compression_ratio"] =
+      map_bytes ? static_cast<double>(stats.raw_bytes()) / static_cast<double>(map_bytes) : 0.0;
+  out["ms"] = ms;
   if (scorer) {
-    const AssociationScores* a = &scorer->scores();
-    cli::JsonObject scores;
-    scores.add("precision", a->precision()).add("duplicates", a->duplicate_share());
-    scores.add("revisits", a->revisits).add("duplicate_revisits", a->duplicate_revisits);
-    scores.add("revisit_matches", a->revisit_matches).add("correct_matches", a->correct_matches);
-    scores.add("objects", a->objects).add("object_landmarks", a->object_landmarks);
-    out.add("association", scores);
+    const AssociationScores& a = scorer->scores();
+    out["association"] = {{"precision", a.precision()},
+                          {"duplicates", a.duplicate_share()},
+                          {"revisits", a.revisits},
+                          {"duplicate_revisits", a.duplicate_revisits},
+                          {"revisit_matches", a.revisit_matches},
+                          {"correct_matches", a.correct_matches},
+                          {"objects", a.objects},
+                          {"object_landmarks", a.object_landmarks}};
   }
   return out;
 }
 
-int run(const cli::Args& args) {
-  const Options options = read_options(args);
+// The bag's first topic the input needs that has no message, if any.
+std::optional<std::string> missing_topic(const rosbag::Bag& bag, const RosConfig& ros) {
+  std::vector<std::string> needed{ros.cloud_topic};
+  if (ros.input == "images") {
+    needed = {ros.depth_topic, ros.info_topic};
+    if (!ros.colour_topic.empty()) needed.push_back(ros.colour_topic);
+  }
+  for (const std::string& topic : needed)
+    if (rosbag::View(bag, rosbag::TopicQuery(topic)).size() == 0) return topic;
+  return std::nullopt;
+}
+
+int run(const Options& options) {
+  const Settings settings = read_settings(options);
   rosbag::Bag bag;
   try {
-    bag.open(args.require("bag"), rosbag::bagmode::Read);
+    bag.open(options.bag, rosbag::bagmode::Read);
   } catch (const rosbag::BagException& e) {
-    throw std::runtime_error(args.get("bag") + ": cannot read bag: " + e.what());
+    throw std::runtime_error(options.bag + ": cannot read bag: " + e.what());
   }
-  if (rosbag::View(bag, rosbag::TopicQuery(options.ros.cloud_topic)).size() == 0) {
-    throw std::runtime_error(args.get("bag") + " has no messages on " + options.ros.cloud_topic +
+  if (const auto topic = missing_topic(bag, settings.ros)) {
+    throw std::runtime_error(options.bag + " has no messages on " + *topic +
                              "; its topics: " + topics_of(bag));
   }
-  ros_glue::SlamDriver driver(
-      options.pipeline, {options.ros.map_frame, options.ros.odom_frame, options.ros.base_frame});
-  std::optional<AssociationScorer> scorer;
-  run_bag(bag, options.ros.cloud_topic, driver, scorer);
+  ros_glue::SlamDriver driver(settings.pipeline, {settings.ros.map_frame, settings.ros.odom_frame,
+                                                  settings.ros.base_frame});
+  BagRun bag_run(bag, driver);
+  if (settings.ros.input == "images") {
+    run_images(bag, settings.ros, bag_run);
+  } else {
+    run_clouds(bag, settings.ros, bag_run);
+  }
   if (driver.pipeline() == nullptr) throw std::runtime_error("no frame could be processed");
-  const std::string map_path =
-      args.get("map", std::filesystem::temp_directory_path() /
-                          ("process_bag_" + std::to_string(getpid()) + ".db"));
+  const std::string map_path = !options.map.empty()
+                                   ? options.map
+                                   : (std::filesystem::temp_directory_path() /
+                                      ("process_bag_" + std::to_string(getpid()) + ".db"))
+                                         .string();
   driver.pipeline()->map().save(map_path);
   const std::size_t map_bytes = std::filesystem::file_size(map_path);
-  if (!args.has("map")) std::filesystem::remove(map_path);
-  if (args.has("trajectory")) write_tum(args.get("trajectory"), driver.trajectory());
-  if (args.has("odometry")) write_tum(args.get("odometry"), driver.odometry());
-  if (args.has("stats")) write_stats(args.get("stats"), driver.statistics());
-  std::printf("%s\n", summary(driver, map_bytes, scorer).str().c_str());
+  if (options.map.empty()) std::filesystem::remove(map_path);
+  if (!options.trajectory.empty()) write_tum(options.trajectory, driver.trajectory());
+  if (!options.odometry.empty()) write_tum(options.odometry, driver.odometry());
+  if (!options.stats.empty()) write_stats(options.stats, driver.statistics());
+  cli::print_line(summary(driver, map_bytes, bag_run.scorer()));
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return cli::run_tool("process_bag", [&] {
-    const cli::Args args(argc, argv, {});
-    if (args.help()) {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    args.allow_only({"bag", "config", "cloud-topic", "map", "trajectory", "odometry", "stats"});
-    return run(args);
-  });
+  CLI::App app(kDescription, "process_bag");
+  Options options;
+  add_options(app, options);
+  return cli::run_tool(app, argc, argv, [&] { return run(options); });
 }

@@ -39,8 +39,7 @@ bool is_object(std::int64_t object) {
 
 // log p(z, x) of the output, of the objects, and of the output without straddling rows.
 cli::Json log_posteriors(const FeatureResult& features, const FrameResult& clustering,
-                               const std::vector<std::int64_t>& objects,
-                               const SamplerConfig& config) {
+                         const std::vector<std::int64_t>& objects, const SamplerConfig& config) {
   const std::vector<std::int64_t> output = cluster_of_rows(features, clustering.clusters);
   const auto score = [&](const std::vector<std::int64_t>& partition) {
     return log_partition_posterior(features.obs, partition, config);
@@ -62,9 +61,8 @@ int run(const Options& o) {
   Rng rng(static_cast<Rng::result_type>(config.pipeline.seed));
   const Stopwatch total;
   FeatureResult features = extractor.extract(cloud, Eigen::Isometry3d::Identity());
-  const std::vector<std::int64_t> objects = o.evaluate
-                                                ? object_of_rows(cloud, features, mosd_object_label)
-                                                : std::vector<std::int64_t>{};
+  const std::vector<std::int64_t> objects =
+      o.evaluate ? object_of_rows(cloud, features, mosd_object_label) : std::vector<std::int64_t>{};
   if (o.colour_within_objects && features.colour) {
     features.obs.colour_counts =
         colour_signatures_within_groups(features.obs, features.rgb, objects);

@@ -2,6 +2,8 @@
 // file beside the target, which is fsynced and renamed over it (see map_store.hpp). The target
 // is the path with its symbolic links followed, and a replaced file's mode is kept
 // (map_file.hpp).
+#include "signature_slam/matching/map_file.hpp"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -15,7 +17,6 @@
 #include <stdexcept>
 
 #include "matching/map_sqlite.hpp"
-#include "signature_slam/matching/map_file.hpp"
 
 namespace signature_slam {
 

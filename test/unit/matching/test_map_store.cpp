@@ -373,10 +373,10 @@ TEST_F(MapStoreTest, TemporariesOfAKilledSaveAreRemovedThoseOfLiveProcessesKept)
   random_map(5, 18).save(path("map.db"));
   const std::string dead = std::to_string(dead_pid());
   const std::string alive = std::to_string(::getpid());
-  for (const std::string name : {"map.db.tmp." + dead + ".0", "map.db.tmp." + dead + ".0-journal",
-                                 "map.db.tmp." + alive + ".3", "other.db.tmp." + dead + ".0",
-                                 "map.db.tmp.notapid"})
-    write_bytes(path(name), {'x'});
+  const std::vector<std::string> names = {
+      "map.db.tmp." + dead + ".0", "map.db.tmp." + dead + ".0-journal",
+      "map.db.tmp." + alive + ".3", "other.db.tmp." + dead + ".0", "map.db.tmp.notapid"};
+  for (const std::string& name : names) write_bytes(path(name), {'x'});
   const std::vector<std::string> removed = remove_stale_map_temporaries(path("map.db"));
   EXPECT_EQ(removed.size(), 2u);
   EXPECT_FALSE(fs::exists(path("map.db.tmp." + dead + ".0")));

@@ -2,6 +2,7 @@
 // message stamped decades away from the others is refused without breaking the pairing.
 #include <gtest/gtest.h>
 
+#include <boost/make_shared.hpp>
 #include <vector>
 
 #include "signature_slam/ros/rgbd_sync.hpp"
