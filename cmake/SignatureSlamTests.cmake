@@ -89,6 +89,10 @@ if(NOT SIGNATURE_SLAM_CORE_ONLY)
   add_test(NAME consumer_project
            COMMAND bash ${PROJECT_SOURCE_DIR}/test/consumer/run_consumer_test.sh
                    ${CATKIN_DEVEL_PREFIX} ${CMAKE_CURRENT_BINARY_DIR}/consumer_build)
+  # slam.launch applies an argument only when given (test/launch).
+  add_test(NAME launch_args
+           COMMAND bash ${PROJECT_SOURCE_DIR}/test/launch/launch_args_test.sh ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/launch_args)
   # The install space on its own (test/install): tools, process_bag, nodelet plugin, slam.launch.
   add_test(NAME install_space
            COMMAND bash ${PROJECT_SOURCE_DIR}/test/install/install_space_test.sh ${CMAKE_BINARY_DIR}

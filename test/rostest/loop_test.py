@@ -3,16 +3,13 @@
 (simulate_bag, seed 11, 320x240, 100 frames a lap): the landmark count stays bounded, the second
 pass adding at most 10 % new landmarks to those of the first."""
 import json
-import os
-import tempfile
 import unittest
 
 import rospy
 import rostest
 from geometry_msgs.msg import PoseWithCovarianceStamped
-from std_srvs.srv import Trigger
 
-from rostest_helpers import PKG, BagFeeder, run
+from rostest_helpers import PKG, BagFeeder, reset_node, run, saved_node_map, simulated_bag
 
 FRAMES_PER_LAP = 100
 SIMULATOR = """simulator:
@@ -28,26 +25,16 @@ class LoopTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("loop_test")
-        cls.tmp = tempfile.mkdtemp(prefix="signature_slam_loop_")
-        config = os.path.join(cls.tmp, "simulator.yaml")
-        with open(config, "w") as f:
-            f.write(SIMULATOR)
-        cls.bag = os.path.join(cls.tmp, "loop.bag")
-        made = run("simulate_bag", "--out", cls.bag, "--config", config, "--seed", "11")
-        assert made.returncode == 0, made.stderr
+        cls.tmp, cls.bag = simulated_bag("signature_slam_loop_", SIMULATOR, "--seed", "11")
         cls.poses = []
         rospy.Subscriber("/slam_node/pose", PoseWithCovarianceStamped, cls.poses.append)
         cls.feeder = BagFeeder(cls.poses)
-        rospy.wait_for_service("/slam_node/reset", timeout=60)
-        assert rospy.ServiceProxy("/slam_node/reset", Trigger)().success
-        rospy.sleep(1.0)
+        reset_node()
 
     def landmarks(self):
         """The node's map, saved through ~save_map and read back with map_tool."""
-        saved = rospy.ServiceProxy("/slam_node/save_map", Trigger)()
-        self.assertTrue(saved.success, saved.message)
-        path = os.path.join(os.environ.get("ROS_HOME", "/tmp"), "rostest_loop_map.db")
-        out = run("map_tool", "export", path, "--format", "json")
+        out = run("map_tool", "export", saved_node_map("slam_node", "rostest_loop_map.db"),
+                  "--format", "json")
         self.assertEqual(out.returncode, 0, out.stderr)
         return len(json.loads(out.stdout)["landmarks"])
 

@@ -1,53 +1,56 @@
 #!/usr/bin/python3
 """Integration tests of slam_node (rostest): the node over a bag built from the real
-kinect_sequence frames publishes landmarks and map -> odom, gives the same map as process_bag,
-survives malformed clouds, and refuses bad parameters and unreadable maps with a message."""
+kinect_sequence frames publishes landmarks, broadcasts map -> odom from a timer, gives the same map
+as process_bag, survives malformed clouds, and refuses bad parameters and unreadable maps with a
+message."""
 import json
 import os
 import subprocess
-import tempfile
 import unittest
 
 import rosbag
 import rospy
 import rostest
 from sensor_msgs.msg import PointCloud2, PointField
-from std_srvs.srv import Trigger
 from geometry_msgs.msg import PoseWithCovarianceStamped
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import Marker, MarkerArray
 
-from rostest_helpers import CLOUD_TOPIC, PKG, BagFeeder, run, wait_for
-
-
-def data_dir():
-    """SIGNATURE_SLAM_DATA, else ../shared/data beside the repository (the test/ folder is a
-    link into it)."""
-    if os.environ.get("SIGNATURE_SLAM_DATA"):
-        return os.environ["SIGNATURE_SLAM_DATA"]
-    repo = os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
-    return os.path.join(os.path.dirname(repo), "shared", "data")
+from rostest_helpers import (CLOUD_TOPIC, PKG, BagFeeder, assert_maps_as_process_bag,
+                             kinect_bag, reset_node, run, saved_node_map, wait_for)
 
 
 class SlamNodeTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("node_test")
-        cls.tmp = tempfile.mkdtemp(prefix="signature_slam_rostest_")
-        cls.bag = os.path.join(cls.tmp, "kinect.bag")
-        made = run("make_bag", "--pcd-dir", os.path.join(data_dir(), "kinect_sequence"),
-                   "--prefix", "frame_", "--out", cls.bag)
-        assert made.returncode == 0, made.stderr
+        cls.tmp, cls.bag = kinect_bag("signature_slam_rostest_")
         cls.poses, cls.markers, cls.map_odom = [], [], []
         rospy.Subscriber("/slam_node/pose", PoseWithCovarianceStamped, cls.poses.append)
         rospy.Subscriber("/slam_node/landmarks", MarkerArray, cls.markers.append)
         rospy.Subscriber("/tf", TFMessage, lambda m: cls.map_odom.extend(
-            t for t in m.transforms if t.header.frame_id == "map" and t.child_frame_id == "odom"))
+            (rospy.Time.now(), t) for t in m.transforms
+            if t.header.frame_id == "map" and t.child_frame_id == "odom"))
         cls.feeder = BagFeeder(cls.poses)
-        rospy.wait_for_service("/slam_node/reset", timeout=60)
-        # A map left by an earlier run was loaded at start: start from an empty one.
-        assert rospy.ServiceProxy("/slam_node/reset", Trigger)().success
-        rospy.sleep(1.0)
+        reset_node()  # a map left by an earlier run was loaded at start
+
+    def test_0_map_to_odom_is_identity_at_the_tf_rate_before_any_frame(self):
+        start = len(self.map_odom)
+        rospy.sleep(2.0)
+        sent = self.map_odom[start:]
+        # ~ros/tf_rate is 20 Hz: about 40 in 2 s (a loaded machine may lose a few).
+        self.assertGreaterEqual(len(sent), 25, "map -> odom is not broadcast at ~ros/tf_rate")
+        ahead = []
+        for received, t in sent:
+            r = t.transform.rotation
+            self.assertEqual((t.transform.translation.x, t.transform.translation.y,
+                              t.transform.translation.z, r.x, r.y, r.z, r.w),
+                             (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0))
+            ahead.append((t.header.stamp - received).to_sec())
+        # Stamped now + ~ros/tf_tolerance (0.1 s): ahead of when it arrived, by at most 0.1 s.
+        ahead.sort()
+        self.assertLessEqual(ahead[-1], 0.1 + 1e-3)
+        self.assertGreater(ahead[len(ahead) // 2], 0.0)
 
     def test_1_kinect_bag_gives_landmarks_and_map_to_odom(self):
         self.feeder.feed(self.bag)
@@ -58,19 +61,8 @@ class SlamNodeTest(unittest.TestCase):
         self.assertGreater(len(self.map_odom), 0, "no map -> odom transform on /tf")
 
     def test_2_node_map_equals_process_bag_map(self):
-        saved = rospy.ServiceProxy("/slam_node/save_map", Trigger)()
-        self.assertTrue(saved.success, saved.message)
-        node_map = os.path.join(os.environ.get("ROS_HOME", "/tmp"), "rostest_node_map.db")
-        bag_map = os.path.join(self.tmp, "process_bag.db")
-        result = run("process_bag", "--bag", self.bag, "--map", bag_map)
-        self.assertEqual(result.returncode, 0, result.stderr)
-        exported = []
-        for path in (node_map, bag_map):
-            out = run("map_tool", "export", path, "--format", "json")
-            self.assertEqual(out.returncode, 0, out.stderr)
-            exported.append(json.loads(out.stdout))
-        self.assertGreater(len(exported[0]["landmarks"]), 0)
-        self.assertEqual(exported[0]["landmarks"], exported[1]["landmarks"])
+        assert_maps_as_process_bag(self, saved_node_map("slam_node", "rostest_node_map.db"),
+                                   self.bag)
 
     def test_3_malformed_clouds_are_refused_and_the_node_keeps_running(self):
         with rosbag.Bag(self.bag) as bag:
@@ -108,6 +100,42 @@ class SlamNodeTest(unittest.TestCase):
         self.assertNotEqual(result.returncode, 0)
         self.assertIn("/no/such/topic", result.stderr)
         self.assertIn(CLOUD_TOPIC + " (sensor_msgs/PointCloud2)", result.stderr)
+
+    def test_6_make_bag_mounts_the_optical_frame_on_a_z_up_base(self):
+        with rosbag.Bag(self.bag) as bag:
+            mounting = next(m for _, m, _ in bag.read_messages(topics=["/tf_static"])).transforms[0]
+        self.assertEqual((mounting.header.frame_id, mounting.child_frame_id),
+                         ("base_link", "camera_rgb_optical_frame"))
+        q = mounting.transform.rotation
+
+        def rotate(v):
+            """v rotated by the unit quaternion q (v' = q v q*)."""
+            x, y, z, w = q.x, q.y, q.z, q.w
+            m = [[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                 [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                 [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]]
+            return [sum(m[r][c] * v[c] for c in range(3)) for r in range(3)]
+
+        # REP 103 base (x forward, z up) and optical frame (z forward, x right, y down).
+        for optical, base in (((0, 0, 1), (1, 0, 0)), ((1, 0, 0), (0, -1, 0)),
+                              ((0, 1, 0), (0, 0, -1))):
+            for got, want in zip(rotate(optical), base):
+                self.assertAlmostEqual(got, want, places=6)
+
+    def test_7_tools_name_the_option_and_type_of_a_bad_number(self):
+        rate = run("make_bag", "--pcd-dir", self.tmp, "--out", "x.bag", "--rate=fast")
+        self.assertEqual(rate.returncode, 1)
+        self.assertIn("--rate: expected a number, got 'fast'", rate.stderr)
+        seed = run("simulate_bag", "--out", os.path.join(self.tmp, "s.bag"), "--seed=-3")
+        self.assertEqual(seed.returncode, 1)
+        self.assertIn("--seed: expected a non-negative integer, got '-3'", seed.stderr)
+        frames = run("simulate_sequence", "--out", self.tmp, "--frames", "2.5")
+        self.assertEqual(frames.returncode, 1)
+        self.assertIn("--frames: expected an integer, got '2.5'", frames.stderr)
+        # --name=value reads as --name value.
+        result = run("process_bag", "--bag=" + self.bag, "--input=cloud")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertEqual(json.loads(result.stdout.splitlines()[-1])["frames"], 3)
 
 
 if __name__ == "__main__":
