@@ -1,21 +1,31 @@
 #!/usr/bin/env bash
-# The install space works on its own: `cmake --install` of the catkin build into PREFIX, then, in
-# an environment that has sourced only PREFIX/setup.bash (nothing of the build or devel space),
+# The install space works on its own: `cmake --install` of the catkin build staged under STAGE
+# (DESTDIR: catkin's setup files have the configured install prefix baked in, and they are
+# relocatable), then, in an environment that has sourced only its setup.bash (nothing of the
+# build or devel space),
 # the tools run, process_bag maps a simulated bag, the nodelet plugin is declared, and
 # `roslaunch signature_slam slam.launch` starts the installed node, which saves its map on SIGINT.
-# Usage: install_space_test.sh BUILD_DIR PREFIX
+# Usage: install_space_test.sh BUILD_DIR STAGE
 set -euo pipefail
 build=$1
-prefix=$2
-rm -rf "$prefix"
-mkdir -p "$prefix"
-cmake --install "$build" --prefix "$prefix" >"$prefix/install.log"
-work="$prefix/work"
+stage=$2
+rm -rf "$stage"
+mkdir -p "$stage"
+configured=$(sed -n 's/^CMAKE_INSTALL_PREFIX:PATH=//p' "$build/CMakeCache.txt")
+DESTDIR="$stage" cmake --install "$build" >"$stage/install.log"
+if grep "Installing: " "$stage/install.log" | grep -v "Installing: $stage/"; then
+  echo "installed outside the stage"
+  exit 1
+fi
+prefix="$stage$configured"
+work="$stage/work"
 mkdir -p "$work"
 
 env -i HOME="$HOME" PATH=/usr/bin:/bin PREFIX="$prefix" WORK="$work" \
   ROS_HOME="$work/ros_home" ROSCONSOLE_STDOUT_LINE_BUFFERED=1 bash -euo pipefail -c '
+  set +u  # the ROS setup scripts read unset variables
   source "$PREFIX/setup.bash"
+  set -u
   share=$(rospack find signature_slam)
   [ "$share" = "$PREFIX/share/signature_slam" ] || { echo "rospack finds $share, not the install space"; exit 1; }
   for tool in slam_node process_bag make_bag simulate_bag map_tool evaluate_trajectory \
