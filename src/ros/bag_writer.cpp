@@ -13,6 +13,22 @@
 #include "signature_slam/ros/cloud_msg.hpp"
 
 namespace signature_slam::ros_glue {
+namespace {
+
+// An image of the cloud's size, `bytes` per pixel, zeroed.
+sensor_msgs::Image image_of(const std_msgs::Header& header, const RawCloud& cloud,
+                            const std::string& encoding, std::uint32_t bytes) {
+  sensor_msgs::Image image;
+  image.header = header;
+  image.width = cloud.width;
+  image.height = cloud.height;
+  image.encoding = encoding;
+  image.step = cloud.width * bytes;
+  image.data.resize(std::size_t{image.step} * image.height);
+  return image;
+}
+
+}  // namespace
 
 BagWriter::BagWriter(std::string path) : path_(std::move(path)), tmp_path_(path_ + ".tmp") {
   try {
@@ -41,23 +57,12 @@ void BagWriter::write_images(const ImageTopics& topics, const RawCloud& cloud,
   std_msgs::Header header;
   header.frame_id = cloud.frame_id;
   header.stamp.fromNSec(static_cast<std::uint64_t>(cloud.stamp_ns));
-  sensor_msgs::Image depth;
-  depth.header = header;
-  depth.width = cloud.width;
-  depth.height = cloud.height;
-  depth.encoding = sensor_msgs::image_encodings::TYPE_32FC1;
-  depth.step = cloud.width * 4;
-  depth.data.resize(std::size_t{depth.step} * depth.height);
+  sensor_msgs::Image depth = image_of(header, cloud, sensor_msgs::image_encodings::TYPE_32FC1, 4);
   for (std::size_t i = 0; i < cloud.size(); ++i)
     std::memcpy(&depth.data[4 * i], &cloud.xyz[3 * i + 2], sizeof(float));
   bag_.write(topics.depth, header.stamp, depth);
   if (cloud.has_colour()) {
-    sensor_msgs::Image colour;
-    colour.header = header;
-    colour.width = cloud.width;
-    colour.height = cloud.height;
-    colour.encoding = sensor_msgs::image_encodings::RGB8;
-    colour.step = cloud.width * 3;
+    sensor_msgs::Image colour = image_of(header, cloud, sensor_msgs::image_encodings::RGB8, 3);
     colour.data = cloud.rgb;
     bag_.write(topics.colour, header.stamp, colour);
   }

@@ -350,8 +350,8 @@ void SlamNode::watch(const ros::WallTimerEvent&) {
         topics.push_back(topic + " for " + std::to_string(static_cast<long>(quiet)) + " s");
       ROS_WARN_THROTTLE(
           ros_config_.input_timeout,
-          "slam_node: nothing received on %s: is the camera running? (topics: "
-          "remap them or set ~ros/%s)",
+          "slam_node: nothing received on %s: is the camera running? Remap the topics or set "
+          "~ros/%s",
           join(topics).c_str(),
           ros_config_.input == "cloud" ? "cloud_topic" : "depth_topic, colour_topic, info_topic");
     }
