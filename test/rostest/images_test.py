@@ -77,13 +77,14 @@ class ImagesTest(unittest.TestCase):
                                         capture_output=True).returncode, 0)
 
     def test_4_no_input_is_a_warning_naming_the_topics(self):
-        # ~ros/input_timeout is 5 s.
-        self.assertTrue(wait_for(lambda: self.statuses and
-                                 self.statuses[-1].level == DiagnosticStatus.WARN, 15),
-                        "no warning on /diagnostics without input")
-        status, _ = self.latest_status()
-        self.assertIn(DEPTH_TOPIC, status.message)
-        self.assertIn(INFO_TOPIC, status.message)
+        # ~ros/input_timeout is 5 s; each topic is named once it has been silent that long.
+        def warned():
+            status = self.statuses[-1] if self.statuses else None
+            return (status is not None and status.level == DiagnosticStatus.WARN and
+                    all(topic in status.message for topic in (DEPTH_TOPIC, INFO_TOPIC)))
+
+        self.assertTrue(wait_for(warned, 15), "no warning naming the silent topics: %s"
+                        % (self.statuses[-1].message if self.statuses else "no status"))
 
 
 if __name__ == "__main__":
