@@ -8,7 +8,8 @@ endif()
 add_library(signature_slam_test_common INTERFACE)
 target_include_directories(signature_slam_test_common INTERFACE ${PROJECT_SOURCE_DIR}/test)
 target_compile_definitions(signature_slam_test_common INTERFACE
-  SIGNATURE_SLAM_DEFAULT_DATA_DIR="${SIGNATURE_SLAM_DEFAULT_DATA_DIR}")
+  SIGNATURE_SLAM_DEFAULT_DATA_DIR="${SIGNATURE_SLAM_DEFAULT_DATA_DIR}"
+  SIGNATURE_SLAM_SOURCE_DIR="${SIGNATURE_SLAM_REPO_ROOT}")
 
 # signature_slam_unit_test(<module>/test_<name> [libraries...])
 function(signature_slam_unit_test path)

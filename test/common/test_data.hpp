@@ -1,6 +1,7 @@
 // Where the tests find ../shared/data: the SIGNATURE_SLAM_DATA environment variable, else the
 // folder beside the repository (compiled in as SIGNATURE_SLAM_DEFAULT_DATA_DIR). The data is read
-// in place and never copied into the repository.
+// in place and never copied into the repository. Files of the repository itself (config/*.yaml)
+// are found from SIGNATURE_SLAM_SOURCE_DIR, compiled in by CMake.
 #pragma once
 
 #include <cstdlib>
@@ -25,6 +26,11 @@ inline std::string data_file(const std::string& relative) {
                              " (set SIGNATURE_SLAM_DATA to the shared data folder)");
   }
   return path;
+}
+
+/// Absolute path of a file of the repository (e.g. "config/default.yaml").
+inline std::string repo_file(const std::string& relative) {
+  return std::string(SIGNATURE_SLAM_SOURCE_DIR) + "/" + relative;
 }
 
 }  // namespace signature_slam::test

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "common/test_data.hpp"
 #include "ekf_fixtures.hpp"
 #include "signature_slam/common/yaml_params.hpp"
 #include "signature_slam/ekf/ekf.hpp"
@@ -54,9 +55,7 @@ TEST(EkfSlam, ConfigIsValidatedAtConstruction) {
 
 // config/default.yaml lists every field of the section with the struct's default.
 TEST(EkfSlam, DefaultYamlMatchesTheDefaults) {
-  const std::string source = __FILE__;
-  const std::string root = source.substr(0, source.rfind("/test/unit/"));
-  const auto yaml = YamlParamSource::from_file(root + "/config/default.yaml");
+  const auto yaml = YamlParamSource::from_file(test::repo_file("config/default.yaml"));
   EXPECT_EQ(yaml.keys(EkfConfig::kSection), field_names(EkfConfig{}));
   EkfConfig changed;
   changed.pose_model = "6dof";

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common/random_landmarks.hpp"
+#include "common/test_data.hpp"
 #include "signature_slam/common/yaml_params.hpp"
 #include "signature_slam/matching/decision.hpp"
 
@@ -373,9 +374,7 @@ struct Values {
 };
 
 TEST(Decision, DefaultYamlListsEveryFieldWithItsDefault) {
-  const std::filesystem::path repo =
-      std::filesystem::path(__FILE__).parent_path().parent_path().parent_path();
-  const YamlParamSource yaml = YamlParamSource::from_file((repo / "config/default.yaml").string());
+  const YamlParamSource yaml = YamlParamSource::from_file(test::repo_file("config/default.yaml"));
   EXPECT_EQ(yaml.keys(DecisionConfig::kSection), field_names(DecisionConfig{}));
   DecisionConfig loaded, defaults;
   load_config(yaml, loaded);

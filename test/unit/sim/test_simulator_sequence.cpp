@@ -9,6 +9,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "common/test_data.hpp"
 #include "signature_slam/common/yaml_params.hpp"
 #include "signature_slam/sim/simulator.hpp"
 
@@ -361,11 +362,9 @@ struct FieldValues {
 };
 
 TEST(SimulatorSequence, SimulatorYamlDocumentsEveryFieldWithItsDefault) {
-  // config/simulator.yaml (two levels above this file) lists every field of the struct, and
-  // loading it changes nothing.
-  const std::string file = __FILE__;
-  const std::string yaml = file.substr(0, file.rfind("/test/unit/")) + "/config/simulator.yaml";
-  const YamlParamSource source = YamlParamSource::from_file(yaml);
+  // config/simulator.yaml lists every field of the struct, and loading it changes nothing.
+  const YamlParamSource source =
+      YamlParamSource::from_file(test::repo_file("config/simulator.yaml"));
   SimulatorConfig loaded, defaults;
   EXPECT_EQ(source.keys(SimulatorConfig::kSection), field_names(defaults));
   load_config(source, loaded);
