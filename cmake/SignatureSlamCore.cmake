@@ -9,6 +9,7 @@
 # "<module>/<name>.hpp" through signature_slam_private.
 
 set(SIGNATURE_SLAM_CORE_SOURCES
+  src/common/config.cpp
   src/common/yaml_params.cpp
   src/display/colour_display.cpp
   src/display/ellipsoid.cpp

@@ -11,11 +11,10 @@ struct ConsumerConfig {
   static constexpr const char* kSection = "consumer";
   double leaf = 0.03;  // m
   int k = 10;          // neighbours
-  void validate() const { signature_slam::require(leaf > 0.0, "consumer/leaf", "must be > 0"); }
   template <class V>
   void visit(V&& v) {
-    v("leaf", leaf);
-    v("k", k);
+    v("leaf", leaf, signature_slam::positive());
+    v("k", k, signature_slam::at_least(1));
   }
 };
 
@@ -23,14 +22,15 @@ struct ConsumerConfig {
 
 int main() {
   using signature_slam::YamlParamSource;
-  ConsumerConfig cfg;
-  signature_slam::load_config(YamlParamSource::from_string("consumer: {leaf: 0.05}"), cfg);
+  const ConsumerConfig cfg = signature_slam::load_config<ConsumerConfig>(
+      YamlParamSource::from_string("consumer: {leaf: 0.05}"));
   if (cfg.leaf != 0.05 || cfg.k != 10) {
     std::fprintf(stderr, "consumer: wrong values leaf=%g k=%d\n", cfg.leaf, cfg.k);
     return 1;
   }
   try {
-    signature_slam::load_config(YamlParamSource::from_string("consumer: {leaf: -1}"), cfg);
+    (void)signature_slam::load_config<ConsumerConfig>(
+        YamlParamSource::from_string("consumer: {leaf: -1}"));
     std::fprintf(stderr, "consumer: a negative leaf was accepted\n");
     return 1;
   } catch (const signature_slam::ConfigError& e) {

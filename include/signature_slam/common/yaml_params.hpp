@@ -2,7 +2,7 @@
 // config/*.yaml. Top-level keys are sections, their members the parameters:
 //
 //   features:
-//     leaf_size: 0.03
+//     leaf: 0.03
 #pragma once
 
 #include <memory>
