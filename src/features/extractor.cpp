@@ -119,9 +119,7 @@ void place_rows(const Kept& kept, const std::vector<std::uint32_t>& rows,
 
 }  // namespace
 
-FeatureExtractor::FeatureExtractor(const FeaturesConfig& config) : config_(config) {
-  config_.validate();
-}
+FeatureExtractor::FeatureExtractor(Validated<FeaturesConfig> config) : config_(*config) {}
 
 FeatureResult FeatureExtractor::extract(const RawCloud& cloud,
                                         const Eigen::Isometry3d& T_map_sensor) const {

@@ -23,7 +23,7 @@ std::vector<std::string> PipelineConfig::sections() {
 }
 
 void PipelineConfig::validate() const {
-  features.validate();
+  check_config(features);
   sampler.validate();
   decision.validate();
   ekf.validate();

@@ -88,43 +88,32 @@ struct FeaturesConfig {
   int colour_k = 10;             // points, neighbours per colour signature (self included)
   int threads = 2;               // threads, OpenMP threads of the neighbour and FPFH stages
 
-  void validate() const {
-    require(min_depth >= 0.0, "features/min_depth", "must be >= 0");
-    require(max_depth > min_depth, "features/max_depth", "must be > features/min_depth");
-    require(leaf > 0.0 && std::isfinite(leaf), "features/leaf", "must be > 0 and finite");
-    require(outlier_mean_k >= 1, "features/outlier_mean_k", "must be >= 1");
-    require(outlier_stddev > 0.0, "features/outlier_stddev", "must be > 0");
-    require(plane_count >= 0, "features/plane_count", "must be >= 0");
-    require(plane_distance > 0.0, "features/plane_distance", "must be > 0");
-    require(plane_iterations >= 1, "features/plane_iterations", "must be >= 1");
-    require(plane_min_points >= 3, "features/plane_min_points", "must be >= 3");
-    require(plane_contact_height >= 0.0, "features/plane_contact_height", "must be >= 0");
-    require(normal_radius > 0.0, "features/normal_radius", "must be > 0");
-    require(fpfh_radius >= normal_radius && std::isfinite(fpfh_radius), "features/fpfh_radius",
-            "must be finite and >= features/normal_radius (one search serves both)");
-    require(fpfh_radius <= 1000.0 * leaf, "features/fpfh_radius", "must be <= 1000 leaves");
-    require(colour_k >= 1, "features/colour_k", "must be >= 1");
-    require(threads >= 1, "features/threads", "must be >= 1");
-  }
-
   template <class V>
   void visit(V&& v) {
-    v("min_depth", min_depth);
+    v("min_depth", min_depth, non_negative());
     v("max_depth", max_depth);
-    v("leaf", leaf);
+    v("leaf", leaf, positive());
     v("outlier_removal", outlier_removal);
-    v("outlier_mean_k", outlier_mean_k);
-    v("outlier_stddev", outlier_stddev);
+    v("outlier_mean_k", outlier_mean_k, at_least(1));
+    v("outlier_stddev", outlier_stddev, positive());
     v("plane_removal", plane_removal);
-    v("plane_count", plane_count);
-    v("plane_distance", plane_distance);
-    v("plane_iterations", plane_iterations);
-    v("plane_min_points", plane_min_points);
-    v("plane_contact_height", plane_contact_height);
-    v("normal_radius", normal_radius);
+    v("plane_count", plane_count, non_negative());
+    v("plane_distance", plane_distance, positive());
+    v("plane_iterations", plane_iterations, at_least(1));
+    v("plane_min_points", plane_min_points, at_least(3));
+    v("plane_contact_height", plane_contact_height, non_negative());
+    v("normal_radius", normal_radius, positive());
     v("fpfh_radius", fpfh_radius);
-    v("colour_k", colour_k);
-    v("threads", threads);
+    v("colour_k", colour_k, at_least(1));
+    v("threads", threads, at_least(1));
+  }
+
+  void validate_relations(const RelationCheck& check) const {
+    check(max_depth > min_depth, "max_depth", max_depth, "> " + check.ref("min_depth", min_depth));
+    check(fpfh_radius >= normal_radius, "fpfh_radius", fpfh_radius,
+          ">= " + check.ref("normal_radius", normal_radius) + " (one search serves both)");
+    check(fpfh_radius <= 1000.0 * leaf, "fpfh_radius", fpfh_radius,
+          "<= 1000 leaves, " + check.ref("leaf", leaf));
   }
 };
 
@@ -168,8 +157,8 @@ struct FeatureResult {
 
 class FeatureExtractor {
  public:
-  /// Validates `config` (ConfigError naming the field).
-  explicit FeatureExtractor(const FeaturesConfig& config);
+  /// A plain config is checked here (ConfigError naming the key).
+  explicit FeatureExtractor(Validated<FeaturesConfig> config);
 
   /// Runs the stages on one sensor-frame cloud; output positions are T_map_sensor * p.
   FeatureResult extract(const RawCloud& cloud, const Eigen::Isometry3d& T_map_sensor) const;
