@@ -24,7 +24,7 @@ std::vector<std::string> PipelineConfig::sections() {
 
 void PipelineConfig::validate() const {
   check_config(features);
-  sampler.validate();
+  check_config(sampler);
   decision.validate();
   ekf.validate();
   pipeline.validate();

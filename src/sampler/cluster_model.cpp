@@ -6,29 +6,12 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "signature_slam/common/config.hpp"
-
 namespace signature_slam {
 
 namespace {
 constexpr double kDim = 3.0;
 constexpr double kLogPi = 1.1447298858494002;  // ln(pi)
 }  // namespace
-
-void validate_prior(const ClusterPrior& prior, const std::string& section) {
-  const std::string p = section + "/";
-  require(prior.mu0.allFinite(), p + "mu0", "must be finite");
-  require(prior.kappa0 > 0.0 && std::isfinite(prior.kappa0), p + "kappa0", "must be > 0");
-  require(prior.nu0 > kDim + 1.0 && std::isfinite(prior.nu0), p + "nu0", "must be > d + 1 = 4");
-  require(prior.psi0.allFinite() && prior.psi0.isApprox(prior.psi0.transpose(), 1e-12), p + "Psi0",
-          "must be symmetric");
-  const Eigen::LLT<Eigen::Matrix3d> llt(prior.psi0);
-  require(llt.info() == Eigen::Success && llt.matrixL().toDenseMatrix().diagonal().minCoeff() > 0.0,
-          p + "Psi0", "must be positive definite");
-  require(prior.q0 > 0.0 && std::isfinite(prior.q0), p + "q0", "must be > 0");
-  require(prior.a0 > 0.0 && std::isfinite(prior.a0), p + "a0", "must be > 0");
-  require(prior.b0 > 0.0 && std::isfinite(prior.b0), p + "b0", "must be > 0");
-}
 
 ClusterStats::ClusterStats(int colour_bins) : colour_(static_cast<std::size_t>(colour_bins), 0) {}
 

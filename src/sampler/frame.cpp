@@ -61,16 +61,16 @@ void prepare_frame(const Observations& obs, const SamplerConfig& config, Predict
   frame.colour_bins = obs.has_colour() ? obs.colour_bins() : 0;
   frame.tables = &tables;
   tables.colour_k = frame.colour_bins > 0 ? obs.colour_k : 0;
-  tables.reserve_t_norms(config.nu0, static_cast<std::size_t>(config.M) + frame.n_points + 1);
+  tables.reserve_t_norms(config.prior.nu0, static_cast<std::size_t>(config.M) + frame.n_points + 1);
   frame.offsets.assign(frame.n_points + 1, 0);
   frame.bins.clear();
   frame.counts.clear();
   frame.log_coef.assign(frame.n_points, 0.0);
   if (frame.colour_bins > 0) {
-    const double v_q0 = config.q0 * frame.colour_bins;
-    if (tables.total.offset() != v_q0 || tables.per_bin.offset() != config.q0) {
+    const double v_q0 = config.prior.q0 * frame.colour_bins;
+    if (tables.total.offset() != v_q0 || tables.per_bin.offset() != config.prior.q0) {
       tables.total = LgammaTable(v_q0);
-      tables.per_bin = LgammaTable(config.q0);
+      tables.per_bin = LgammaTable(config.prior.q0);
     }
     // Largest count a cluster can hold: M auxiliary points and every point of the frame.
     const auto top = (static_cast<std::size_t>(config.M) + frame.n_points + 1) *
@@ -95,7 +95,7 @@ void prepare_frame(const Observations& obs, const SamplerConfig& config, Predict
   // The new-cluster term alpha p(x | G0): the predictive of empty statistics.
   const ClusterStats empty(frame.colour_bins);
   PredictiveCache prior_cache;
-  prior_cache.update(config.prior(), empty, tables);
+  prior_cache.update(config.prior, empty, tables);
   frame.log_new.resize(frame.n_points);
   const double log_alpha = std::log(config.alpha);
   for (std::size_t i = 0; i < frame.n_points; ++i) {

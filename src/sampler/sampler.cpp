@@ -141,12 +141,11 @@ void SmcSampler::Impl::resample(Rng& rng) {
   particles = std::move(next);
 }
 
-SmcSampler::SmcSampler(const SamplerConfig& config) : impl_(std::make_unique<Impl>()) {
-  config.validate();
-  impl_->config = config;
-  impl_->prior = config.prior();
-  impl_->particles.resize(static_cast<std::size_t>(config.L));
-  for (Particle& p : impl_->particles) p.log_weight = -std::log(static_cast<double>(config.L));
+SmcSampler::SmcSampler(Validated<SamplerConfig> config) : impl_(std::make_unique<Impl>()) {
+  impl_->config = *config;
+  impl_->prior = config->prior;
+  impl_->particles.resize(static_cast<std::size_t>(config->L));
+  for (Particle& p : impl_->particles) p.log_weight = -std::log(static_cast<double>(config->L));
 }
 
 SmcSampler::~SmcSampler() = default;

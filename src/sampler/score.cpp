@@ -28,7 +28,7 @@ double log_partition_posterior(const Observations& obs,
   for (std::size_t i = 0; i < frame.n_points; ++i)
     log_p -= std::log(config.alpha + static_cast<double>(i));
   const double log_alpha = std::log(config.alpha);
-  const ClusterPrior prior = config.prior();
+  const ClusterPrior prior = config.prior;
   for (const auto& [label, stats] : clusters) {
     log_p += detail::log_urn_factor(stats.n(), log_alpha) +
              log_marginal(prior, stats, frame.colour_bins > 0);

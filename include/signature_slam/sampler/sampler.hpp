@@ -3,7 +3,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -14,9 +13,8 @@
 
 namespace signature_slam {
 
-/// Sampler parameters. The prior defaults are for Kinect clouds in metres at a 3 cm voxel:
-/// objects are about 5-30 cm across, scenes about 1-3 m deep, colour signatures of ~10 counts
-/// over ~10 bins, angle signatures about 0..2.
+/// Sampler parameters; the prior G0 is its own struct (cluster_model.hpp), its keys in this
+/// section.
 struct SamplerConfig {
   static constexpr const char* kSection = "sampler";
 
@@ -35,66 +33,22 @@ struct SamplerConfig {
   // m, a move acts on the points this close to a random point: a few object sizes (objects are
   // 5-30 cm), so that one move can separate two touching objects; 0.15 / 0.35 did worse than 0.25.
   double split_merge_radius = 0.25;
-  // m, prior mean of cluster centres. Map-frame origin: with kappa0 tiny it only matters as the
-  // centre of the (very broad) new-cluster predictive.
-  Eigen::Vector3d mu0 = Eigen::Vector3d::Zero();
-  // points, strength of mu0: 0.002 makes the new-cluster position predictive about 0.45 m wide
-  // (std ~ sqrt(Psi0 / ((nu0 - 2) kappa0))), i.e. spread over a table-top scene.
-  double kappa0 = 0.002;
-  // points, > d + 1. 50 pseudo-points hold a cluster near the prior shape until it has about as
-  // many points. With the closed-form marginals, merging two touching mOSD objects lowers the
-  // posterior for every nu0 in 6-200 and (2-7 cm)^2 tried; splitting most objects raises it.
-  // With split-merge moves nu0 = 10 did no better (homogeneity 0.81-0.87 against 0.83-0.87).
-  double nu0 = 50.0;
-  // m^2, NIW scale: prior mean of Sigma Psi0 / (nu0 - 4) = (2 cm)^2 I, an object part at a
-  // 3 cm voxel; (3 cm)^2 lowered the homogeneity on the mOSD scenes (0.76-0.83).
-  Eigen::Matrix3d Psi0 = Eigen::Matrix3d::Identity() * 0.0184;
-  // counts, symmetric Dirichlet per colour bin. Printed packaging mixes colours within one object;
-  // a small q0 makes each cluster's colours sharp, so objects are cut along their prints. Mean
-  // mOSD ARI / homogeneity (seeds 1-4, BENCHMARKS.md) for q0 = 0.5, 2, 3, 4, 6, 8: 0.31 / 0.905,
-  // 0.45 / 0.903, 0.51 / 0.900, 0.55 / 0.897, 0.58 / 0.867, 0.58 / 0.859: from 6 on, touching
-  // objects merge. In the simulated rooms 4 also matched better than 0.5 (scripts/benchmark).
-  double q0 = 4.0;
-  double a0 = 2.0;  // shape of the Gamma prior of lambda
-  double b0 = 1.0;  // angle units, rate of that prior: prior mean lambda = 2 (mean angle 0.5)
+  ClusterPrior prior;         // G0, the base measure of new clusters (cluster_model.hpp)
   double ess_fraction = 0.5;  // fraction of L, resample when ESS < ess_fraction * L
   int threads = 2;  // threads over particles (1 = sequential); output does not depend on it
 
-  ClusterPrior prior() const { return ClusterPrior{mu0, kappa0, nu0, Psi0, q0, a0, b0}; }
-
-  void validate() const {
-    require(alpha > 0.0 && std::isfinite(alpha), "sampler/alpha", "must be > 0");
-    require(rho >= 0.0 && rho < 1.0, "sampler/rho", "must be in [0, 1)");
-    require(M >= 0, "sampler/M", "must be >= 0");
-    require(L >= 1, "sampler/L", "must be >= 1");
-    require(S >= 1, "sampler/S", "must be >= 1");
-    require(split_merge >= 0, "sampler/split_merge", "must be >= 0");
-    require(split_merge_radius > 0.0 && std::isfinite(split_merge_radius),
-            "sampler/split_merge_radius", "must be > 0");
-    validate_prior(prior(), kSection);
-    require(ess_fraction >= 0.0 && ess_fraction <= 1.0, "sampler/ess_fraction",
-            "must be in [0, 1]");
-    require(threads >= 1, "sampler/threads", "must be >= 1");
-  }
-
   template <class V>
   void visit(V&& v) {
-    v("alpha", alpha);
-    v("rho", rho);
-    v("M", M);
-    v("L", L);
-    v("S", S);
-    v("split_merge", split_merge);
-    v("split_merge_radius", split_merge_radius);
-    v("mu0", mu0);
-    v("kappa0", kappa0);
-    v("nu0", nu0);
-    v("Psi0", Psi0);
-    v("q0", q0);
-    v("a0", a0);
-    v("b0", b0);
-    v("ess_fraction", ess_fraction);
-    v("threads", threads);
+    v("alpha", alpha, positive());
+    v("rho", rho, at_least(0.0) && less_than(1.0));
+    v("M", M, non_negative());
+    v("L", L, at_least(1));
+    v("S", S, at_least(1));
+    v("split_merge", split_merge, non_negative());
+    v("split_merge_radius", split_merge_radius, positive());
+    prior.visit(v);
+    v("ess_fraction", ess_fraction, between(0.0, 1.0));
+    v("threads", threads, at_least(1));
   }
 };
 
@@ -133,8 +87,8 @@ double log_partition_posterior(const Observations& obs,
 /// frame and coincide across particles that grouped an object alike.
 class SmcSampler {
  public:
-  /// Validates `config` (ConfigError naming the field).
-  explicit SmcSampler(const SamplerConfig& config);
+  /// A plain config is checked here (ConfigError naming the key).
+  explicit SmcSampler(Validated<SamplerConfig> config);
   ~SmcSampler();
   SmcSampler(SmcSampler&&) noexcept;
   SmcSampler& operator=(SmcSampler&&) noexcept;

@@ -433,22 +433,25 @@ TEST(ClusterModel, AuxiliaryPointsFollowTheta) {
 TEST(ClusterModel, PriorValidationNamesTheField) {
   const auto message = [](ClusterPrior p) {
     try {
-      validate_prior(p, "sampler");
-    } catch (const std::invalid_argument& e) {
+      check_config(p, "sampler");
+    } catch (const ConfigError& e) {
       return std::string(e.what());
     }
     return std::string();
   };
   ClusterPrior p = test_prior();
   EXPECT_EQ(message(p), "");
+  EXPECT_EQ(message(ClusterPrior{}), "");
   p.nu0 = 4.0;
-  EXPECT_NE(message(p).find("sampler/nu0"), std::string::npos);
+  EXPECT_EQ(message(p), "sampler/nu0: expected > 4, got 4");
   p = test_prior();
   p.psi0(2, 2) = -1.0;
-  EXPECT_NE(message(p).find("sampler/Psi0: must be positive definite"), std::string::npos);
+  EXPECT_NE(message(p).find("sampler/Psi0: expected a symmetric positive-definite matrix"),
+            std::string::npos);
   p = test_prior();
   p.psi0(0, 1) = 0.5;
-  EXPECT_NE(message(p).find("sampler/Psi0: must be symmetric"), std::string::npos);
+  EXPECT_NE(message(p).find("sampler/Psi0: expected a symmetric positive-definite matrix"),
+            std::string::npos);
   p = test_prior();
   p.kappa0 = 0.0;
   EXPECT_NE(message(p).find("sampler/kappa0"), std::string::npos);

@@ -61,7 +61,7 @@ double sequential_score(const Observations& obs, const std::vector<std::int64_t>
     const double urn = members.empty() ? config.alpha : static_cast<double>(members.size());
     const Eigen::VectorXi c = obs.colour_counts.row(i).transpose();
     out += std::log(urn / (config.alpha + i));
-    out += log_predictive(posterior(config.prior(), stats), obs.positions.row(i).transpose(), c,
+    out += log_predictive(posterior(config.prior, stats), obs.positions.row(i).transpose(), c,
                           obs.angles[i]);
     if (obs.has_colour()) out -= log_multinomial_coefficient(c);
     members.push_back(i);

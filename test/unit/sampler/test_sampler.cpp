@@ -273,7 +273,7 @@ TEST(Sampler, IncrementalWeightIsTheSequentialPredictive) {
   obs.colour_counts.resize(2, 3);
   obs.colour_counts << 2, 1, 0, 0, 3, 0;
   obs.colour_k = 3;
-  const ClusterPrior prior = cfg.prior();
+  const ClusterPrior prior = cfg.prior;
   const Eigen::VectorXi c1 = Eigen::Vector3i(2, 1, 0);
   const Eigen::VectorXi c2 = Eigen::Vector3i(0, 3, 0);
   ClusterStats empty(3);
@@ -338,10 +338,10 @@ TEST(Sampler, GibbsSweepsSampleTheExactPartitionPosterior) {
   cfg.threads = 1;
   cfg.alpha = 1.0;
   // A prior that spreads the posterior over many partitions (so that the test has power).
-  cfg.mu0 = Eigen::Vector3d(0.04, 0.0, 1.0);
-  cfg.kappa0 = 0.5;
-  cfg.nu0 = 6.0;
-  cfg.Psi0 = Eigen::Matrix3d::Identity() * 0.0008;
+  cfg.prior.mu0 = Eigen::Vector3d(0.04, 0.0, 1.0);
+  cfg.prior.kappa0 = 0.5;
+  cfg.prior.nu0 = 6.0;
+  cfg.prior.psi0 = Eigen::Matrix3d::Identity() * 0.0008;
   Observations obs;
   obs.positions.resize(4, 3);
   obs.positions << 0.0, 0.0, 1.0, 0.02, 0.01, 1.0, 0.05, 0.0, 1.02, 0.08, -0.02, 1.0;
@@ -349,7 +349,7 @@ TEST(Sampler, GibbsSweepsSampleTheExactPartitionPosterior) {
   obs.colour_counts.resize(4, 2);
   obs.colour_counts << 2, 0, 1, 1, 0, 2, 0, 2;
   obs.colour_k = 2;
-  const ClusterPrior prior = cfg.prior();
+  const ClusterPrior prior = cfg.prior;
   // All partitions of {0, 1, 2, 3} as restricted growth strings.
   std::map<std::vector<int>, double> exact;
   double total = 0.0;
@@ -486,10 +486,10 @@ TEST(Sampler, RefusesBadParameters) {
   c.M = -1;
   EXPECT_NE(config_error(c).find("sampler/M"), std::string::npos);
   c = SamplerConfig{};
-  c.nu0 = 4.0;
+  c.prior.nu0 = 4.0;
   EXPECT_NE(config_error(c).find("sampler/nu0"), std::string::npos);
   c = SamplerConfig{};
-  c.Psi0(1, 1) = 0.0;
+  c.prior.psi0(1, 1) = 0.0;
   EXPECT_NE(config_error(c).find("sampler/Psi0"), std::string::npos);
   c = SamplerConfig{};
   c.ess_fraction = 1.5;

@@ -61,10 +61,10 @@ std::vector<Point> auxiliary_points() {
 SamplerConfig config(double radius) {
   SamplerConfig cfg;
   cfg.alpha = 0.8;
-  cfg.mu0 = Eigen::Vector3d(0.04, 0.0, 1.0);
-  cfg.kappa0 = 0.5;
-  cfg.nu0 = 6.0;
-  cfg.Psi0 = Eigen::Matrix3d::Identity() * 0.0008;
+  cfg.prior.mu0 = Eigen::Vector3d(0.04, 0.0, 1.0);
+  cfg.prior.kappa0 = 0.5;
+  cfg.prior.nu0 = 6.0;
+  cfg.prior.psi0 = Eigen::Matrix3d::Identity() * 0.0008;
   cfg.split_merge_radius = radius;
   return cfg;
 }
@@ -87,7 +87,7 @@ double log_target(const std::vector<int>& labels, const std::vector<Point>& poin
     }
     for (int i : members) {
       const Point& x = points[static_cast<std::size_t>(i)];
-      out += log_predictive(posterior(cfg.prior(), stats), x.s, x.c, x.a);
+      out += log_predictive(posterior(cfg.prior, stats), x.s, x.c, x.a);
       add(stats, x);
     }
   }
@@ -147,7 +147,7 @@ void expect_exact(int n, int old, std::int64_t m, double radius) {
   PredictiveTables tables;
   detail::Frame frame;
   detail::prepare_frame(obs, cfg, tables, frame);
-  const ClusterPrior prior = cfg.prior();
+  const ClusterPrior prior = cfg.prior;
   Particle start;
   if (old > 0) start.clusters.push_back(cluster_of(points, 0, old, m, prior, tables));
   start.clusters.push_back(cluster_of(points, old, n, 0, prior, tables));
