@@ -9,32 +9,8 @@
 
 namespace signature_slam {
 
-void DecisionConfig::validate() const {
-  const auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
-  const auto weight = [](double x) { return std::isfinite(x) && x >= 0.0; };
-  require(positive(search_radius), "decision/search_radius", "must be finite and > 0");
-  require(positive(max_gaussian_kl), "decision/max_gaussian_kl", "must be finite and > 0");
-  require(positive(max_gaussian_w2), "decision/max_gaussian_w2", "must be finite and > 0");
-  require(positive(max_exponential_kl), "decision/max_exponential_kl", "must be finite and > 0");
-  require(positive(max_exponential_h2) && max_exponential_h2 <= 1.0, "decision/max_exponential_h2",
-          "must be in (0, 1]");
-  require(positive(max_categorical_kl), "decision/max_categorical_kl", "must be finite and > 0");
-  require(weight(weight_gaussian_kl), "decision/weight_gaussian_kl", "must be finite and >= 0");
-  require(weight(weight_gaussian_w2), "decision/weight_gaussian_w2", "must be finite and >= 0");
-  require(weight(weight_exponential_kl), "decision/weight_exponential_kl",
-          "must be finite and >= 0");
-  require(weight(weight_exponential_h2), "decision/weight_exponential_h2",
-          "must be finite and >= 0");
-  require(weight(weight_categorical_kl), "decision/weight_categorical_kl",
-          "must be finite and >= 0");
-  require(positive(merge_decay) && merge_decay <= 1.0, "decision/merge_decay", "must be in (0, 1]");
-  require(positive(covariance_floor), "decision/covariance_floor", "must be finite and > 0");
-}
-
-DecisionLayer::DecisionLayer(const DecisionConfig& config, MapStore& map)
-    : config_(config), map_(map) {
-  config_.validate();
-}
+DecisionLayer::DecisionLayer(Validated<DecisionConfig> config, MapStore& map)
+    : config_(*config), map_(map) {}
 
 double DecisionLayer::score(const DivergenceVector& d) const {
   const DecisionConfig& c = config_;

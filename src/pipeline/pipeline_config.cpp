@@ -25,7 +25,7 @@ std::vector<std::string> PipelineConfig::sections() {
 void PipelineConfig::validate() const {
   check_config(features);
   check_config(sampler);
-  decision.validate();
+  check_config(decision);
   ekf.validate();
   pipeline.validate();
 }

@@ -68,28 +68,26 @@ struct DecisionConfig {
   // Regularisation of the Gaussian divergences.
   double covariance_floor = kCovarianceFloor;  // m^2, floor on covariance eigenvalues, > 0
 
-  void validate() const;
-
   template <class V>
   void visit(V&& v) {
-    v("search_radius", search_radius);
+    v("search_radius", search_radius, positive());
     v("use_gaussian_kl", use_gaussian_kl);
-    v("max_gaussian_kl", max_gaussian_kl);
+    v("max_gaussian_kl", max_gaussian_kl, positive());
     v("use_gaussian_w2", use_gaussian_w2);
-    v("max_gaussian_w2", max_gaussian_w2);
+    v("max_gaussian_w2", max_gaussian_w2, positive());
     v("use_exponential_kl", use_exponential_kl);
-    v("max_exponential_kl", max_exponential_kl);
+    v("max_exponential_kl", max_exponential_kl, positive());
     v("use_exponential_h2", use_exponential_h2);
-    v("max_exponential_h2", max_exponential_h2);
+    v("max_exponential_h2", max_exponential_h2, greater_than(0.0) && at_most(1.0));
     v("use_categorical_kl", use_categorical_kl);
-    v("max_categorical_kl", max_categorical_kl);
-    v("weight_gaussian_kl", weight_gaussian_kl);
-    v("weight_gaussian_w2", weight_gaussian_w2);
-    v("weight_exponential_kl", weight_exponential_kl);
-    v("weight_exponential_h2", weight_exponential_h2);
-    v("weight_categorical_kl", weight_categorical_kl);
-    v("merge_decay", merge_decay);
-    v("covariance_floor", covariance_floor);
+    v("max_categorical_kl", max_categorical_kl, positive());
+    v("weight_gaussian_kl", weight_gaussian_kl, non_negative());
+    v("weight_gaussian_w2", weight_gaussian_w2, non_negative());
+    v("weight_exponential_kl", weight_exponential_kl, non_negative());
+    v("weight_exponential_h2", weight_exponential_h2, non_negative());
+    v("weight_categorical_kl", weight_categorical_kl, non_negative());
+    v("merge_decay", merge_decay, greater_than(0.0) && at_most(1.0));
+    v("covariance_floor", covariance_floor, positive());
   }
 };
 
@@ -110,8 +108,8 @@ struct ClusterDecision {
 
 class DecisionLayer {
  public:
-  /// Validates `config`; the map must outlive the layer.
-  DecisionLayer(const DecisionConfig& config, MapStore& map);
+  /// A plain config is checked here (ConfigError naming the key); the map must outlive the layer.
+  DecisionLayer(Validated<DecisionConfig> config, MapStore& map);
 
   /// Matches the clusters of one frame (stamp in ns), updates matched landmarks and adds new
   /// ones. Throws std::invalid_argument naming the cluster when one is not a valid signature

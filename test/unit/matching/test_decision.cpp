@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "common/config_values.hpp"
 #include "common/random_landmarks.hpp"
 #include "common/test_data.hpp"
 #include "signature_slam/common/yaml_params.hpp"
@@ -317,16 +318,8 @@ TEST(Decision, BadClustersAreRefusedAndLeaveTheMapUnchanged) {
 }
 
 TEST(Decision, ConfigIsValidatedAndNamesTheField) {
-  EXPECT_NO_THROW(DecisionConfig{}.validate());
-  const auto error = [](const std::string& yaml) {
-    DecisionConfig cfg;
-    try {
-      load_config(YamlParamSource::from_string(yaml), cfg);
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  EXPECT_NO_THROW(check_config(DecisionConfig{}));
+  const auto error = test::config_error<DecisionConfig>;
   EXPECT_NE(error("decision: {search_radius: 0}").find("decision/search_radius"),
             std::string::npos);
   EXPECT_NE(error("decision: {max_exponential_h2: 1.5}").find("decision/max_exponential_h2"),
@@ -336,6 +329,8 @@ TEST(Decision, ConfigIsValidatedAndNamesTheField) {
             std::string::npos);
   EXPECT_NE(error("decision: {covariance_floor: .nan}").find("decision/covariance_floor"),
             std::string::npos);
+  EXPECT_EQ(error("decision: {max_gaussian_kl: .inf}"),
+            "decision/max_gaussian_kl: expected a finite number > 0, got inf");
   EXPECT_EQ(error("decision: {search_radius: 0.5, use_exponential_h2: false}"), "");
   DecisionConfig bad;
   bad.max_gaussian_w2 = -1.0;
@@ -366,22 +361,12 @@ TEST(Decision, SameInputGivesTheSameOutput) {
   EXPECT_EQ(run(), run());
 }
 
-// Every field of a DecisionConfig as a number (switches as 0 / 1), in visit order.
-struct Values {
-  std::vector<double> values;
-  void operator()(const char*, double& v) { values.push_back(v); }
-  void operator()(const char*, bool& v) { values.push_back(v ? 1.0 : 0.0); }
-};
-
+// config/default.yaml lists every field of the section, in visit order, with its default.
 TEST(Decision, DefaultYamlListsEveryFieldWithItsDefault) {
   const YamlParamSource yaml = YamlParamSource::from_file(test::repo_file("config/default.yaml"));
   EXPECT_EQ(yaml.keys(DecisionConfig::kSection), field_names(DecisionConfig{}));
-  DecisionConfig loaded, defaults;
-  load_config(yaml, loaded);
-  Values a, b;
-  loaded.visit(a);
-  defaults.visit(b);
-  EXPECT_EQ(a.values, b.values);
+  EXPECT_EQ(test::field_values<DecisionConfig>(load_config<DecisionConfig>(yaml)),
+            test::field_values(DecisionConfig{}));
 }
 
 }  // namespace
