@@ -27,9 +27,8 @@ void require_rigid(const Eigen::Isometry3d& T, const std::string& what) {
 
 }  // namespace
 
-EkfSlam::EkfSlam(const EkfConfig& config, const Eigen::Isometry3d& T_base_camera)
-    : config_(config), T_base_camera_(T_base_camera) {
-  config_.validate();
+EkfSlam::EkfSlam(Validated<EkfConfig> config, const Eigen::Isometry3d& T_base_camera)
+    : config_(*config), T_base_camera_(T_base_camera) {
   require_rigid(T_base_camera, "EkfSlam: T_base_camera");
   model_ = config_.model();
   pose_dim_ = ekf::pose_dim(model_);

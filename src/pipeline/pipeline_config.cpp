@@ -26,7 +26,7 @@ void PipelineConfig::validate() const {
   check_config(features);
   check_config(sampler);
   check_config(decision);
-  ekf.validate();
+  check_config(ekf);
   pipeline.validate();
 }
 

@@ -50,38 +50,21 @@ struct EkfConfig {
 
   PoseModel model() const { return pose_model == "6dof" ? PoseModel::kSixDof : PoseModel::kPlanar; }
 
-  void validate() const {
-    require(pose_model == "planar" || pose_model == "6dof", "ekf/pose_model",
-            "must be \"planar\" or \"6dof\", got \"" + pose_model + "\"");
-    require(odom_trans_floor > 0.0, "ekf/odom_trans_floor", "must be > 0");
-    require(odom_trans_per_m >= 0.0, "ekf/odom_trans_per_m", "must be >= 0");
-    require(odom_trans_per_rad >= 0.0, "ekf/odom_trans_per_rad", "must be >= 0");
-    require(odom_rot_floor > 0.0, "ekf/odom_rot_floor", "must be > 0");
-    require(odom_rot_per_rad >= 0.0, "ekf/odom_rot_per_rad", "must be >= 0");
-    require(odom_rot_per_m >= 0.0, "ekf/odom_rot_per_m", "must be >= 0");
-    require(meas_floor > 0.0, "ekf/meas_floor", "must be > 0");
-    require(meas_depth_coeff >= 0.0, "ekf/meas_depth_coeff", "must be >= 0");
-    require(meas_view_share >= 0.0, "ekf/meas_view_share", "must be >= 0");
-    require(gate_chi2 > 0.0, "ekf/gate_chi2", "must be > 0");
-    require(max_active_landmarks >= 1, "ekf/max_active_landmarks", "must be >= 1");
-    require(eviction_age_s > 0.0, "ekf/eviction_age_s", "must be > 0");
-  }
-
   template <class V>
   void visit(V&& v) {
-    v("pose_model", pose_model);
-    v("odom_trans_floor", odom_trans_floor);
-    v("odom_trans_per_m", odom_trans_per_m);
-    v("odom_trans_per_rad", odom_trans_per_rad);
-    v("odom_rot_floor", odom_rot_floor);
-    v("odom_rot_per_rad", odom_rot_per_rad);
-    v("odom_rot_per_m", odom_rot_per_m);
-    v("meas_floor", meas_floor);
-    v("meas_depth_coeff", meas_depth_coeff);
-    v("meas_view_share", meas_view_share);
-    v("gate_chi2", gate_chi2);
-    v("max_active_landmarks", max_active_landmarks);
-    v("eviction_age_s", eviction_age_s);
+    v("pose_model", pose_model, one_of({"planar", "6dof"}));
+    v("odom_trans_floor", odom_trans_floor, positive());
+    v("odom_trans_per_m", odom_trans_per_m, non_negative());
+    v("odom_trans_per_rad", odom_trans_per_rad, non_negative());
+    v("odom_rot_floor", odom_rot_floor, positive());
+    v("odom_rot_per_rad", odom_rot_per_rad, non_negative());
+    v("odom_rot_per_m", odom_rot_per_m, non_negative());
+    v("meas_floor", meas_floor, positive());
+    v("meas_depth_coeff", meas_depth_coeff, non_negative());
+    v("meas_view_share", meas_view_share, non_negative());
+    v("gate_chi2", gate_chi2, positive());
+    v("max_active_landmarks", max_active_landmarks, at_least(1));
+    v("eviction_age_s", eviction_age_s, positive());
   }
 };
 
@@ -135,9 +118,9 @@ struct EkfCounters {
 
 class EkfSlam {
  public:
-  /// Validates `config` (ConfigError) and `T_base_camera` (std::invalid_argument). The robot
+  /// Checks a plain `config` (ConfigError) and `T_base_camera` (std::invalid_argument). The robot
   /// starts at the map origin with zero pose covariance (the map frame is the start pose).
-  explicit EkfSlam(const EkfConfig& config,
+  explicit EkfSlam(Validated<EkfConfig> config,
                    const Eigen::Isometry3d& T_base_camera = Eigen::Isometry3d::Identity());
 
   /// Prediction with the odometry increment T_prev_curr (base frame of the previous frame to the

@@ -47,6 +47,9 @@ TEST(EkfSlam, ConfigIsValidatedAtConstruction) {
   cfg = EkfConfig{};
   cfg.max_active_landmarks = 0;
   EXPECT_NE(error_of(cfg).find("ekf/max_active_landmarks"), std::string::npos);
+  cfg = EkfConfig{};
+  cfg.gate_chi2 = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(error_of(cfg), "ekf/gate_chi2: expected a finite number > 0, got inf");
   EXPECT_EQ(error_of(EkfConfig{}), "");
   Eigen::Isometry3d skewed = Eigen::Isometry3d::Identity();
   skewed.linear()(0, 1) = 0.5;
@@ -61,15 +64,15 @@ TEST(EkfSlam, DefaultYamlMatchesTheDefaults) {
   changed.pose_model = "6dof";
   changed.gate_chi2 = 1.0;
   changed.max_active_landmarks = 3;
-  load_config(yaml, changed);
+  fill_config(yaml, changed);
   const EkfConfig d;
   EXPECT_EQ(changed.pose_model, d.pose_model);
   EXPECT_EQ(changed.gate_chi2, d.gate_chi2);
   EXPECT_EQ(changed.max_active_landmarks, d.max_active_landmarks);
   EXPECT_EQ(changed.meas_depth_coeff, d.meas_depth_coeff);
   EXPECT_EQ(changed.odom_rot_per_m, d.odom_rot_per_m);
-  EkfConfig cfg;
-  EXPECT_THROW(load_config(YamlParamSource::from_string("ekf: {meas_floor: 0}"), cfg), ConfigError);
+  EXPECT_THROW((void)load_config<EkfConfig>(YamlParamSource::from_string("ekf: {meas_floor: 0}")),
+               ConfigError);
 }
 
 // With no pose uncertainty a landmark's covariance is the measurement noise R, and a second,
