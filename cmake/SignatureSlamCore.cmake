@@ -37,7 +37,6 @@ set(SIGNATURE_SLAM_CORE_SOURCES
   src/matching/map_sqlite.cpp
   src/matching/map_store.cpp
   src/pipeline/pipeline.cpp
-  src/pipeline/pipeline_config.cpp
   src/pipeline/pose_covariance.cpp
   src/pipeline/run_statistics.cpp
   src/sampler/cluster_draws.cpp

@@ -8,19 +8,13 @@
 namespace signature_slam {
 namespace {
 
-PipelineConfig validated(const PipelineConfig& config) {
-  config.validate();
-  return config;
-}
-
 // Without odometry the base is predicted to stay put, with a per-frame noise large enough to
-// cover the motion between frames.
-EkfConfig motion_model(const PipelineConfig& config) {
-  EkfConfig ekf = config.ekf;
-  if (!config.pipeline.use_odometry) {
-    ekf.odom_trans_floor = config.pipeline.no_odometry_trans;
-    ekf.odom_rot_floor = config.pipeline.no_odometry_rot;
-  }
+// cover the motion between frames (a new EKF config, checked as such).
+Validated<EkfConfig> motion_model(const Validated<PipelineConfig>& config) {
+  if (config->pipeline.use_odometry) return config.section(&PipelineConfig::ekf);
+  EkfConfig ekf = config->ekf;
+  ekf.odom_trans_floor = config->pipeline.no_odometry_trans;
+  ekf.odom_rot_floor = config->pipeline.no_odometry_rot;
   return ekf;
 }
 
@@ -66,14 +60,14 @@ std::vector<bool> rows_at_border(const RawCloud& cloud, const FeatureResult& fea
 
 }  // namespace
 
-Pipeline::Pipeline(const PipelineConfig& config, const Eigen::Isometry3d& T_base_camera,
+Pipeline::Pipeline(const Validated<PipelineConfig>& config, const Eigen::Isometry3d& T_base_camera,
                    MapStore map)
-    : config_(validated(config)),
-      rng_(static_cast<Rng::result_type>(config.pipeline.seed)),
-      features_(config.features),
-      sampler_(config.sampler),
+    : config_(*config),
+      rng_(static_cast<Rng::result_type>(config->pipeline.seed)),
+      features_(config.section(&PipelineConfig::features)),
+      sampler_(config.section(&PipelineConfig::sampler)),
       map_(std::move(map)),
-      decision_(config.decision, map_),
+      decision_(config.section(&PipelineConfig::decision), map_),
       ekf_(motion_model(config), T_base_camera) {}
 
 FrameReport Pipeline::process(const RawCloud& cloud, const Eigen::Isometry3d& T_odom_base) {

@@ -20,10 +20,9 @@ std::optional<Eigen::Isometry3d> lookup(const tf2::BufferCore& tf, const std::st
 
 }  // namespace
 
-SlamDriver::SlamDriver(const PipelineConfig& config, FrameNames names, MapStore initial_map)
-    : config_(config), names_(std::move(names)), initial_map_(std::move(initial_map)) {
-  config_.validate();
-}
+SlamDriver::SlamDriver(const Validated<PipelineConfig>& config, FrameNames names,
+                       MapStore initial_map)
+    : config_(config), names_(std::move(names)), initial_map_(std::move(initial_map)) {}
 
 std::optional<FrameReport> SlamDriver::process(const RawCloud& cloud, std::size_t raw_bytes,
                                                const tf2::BufferCore& tf, std::string& why) {
@@ -34,7 +33,7 @@ std::optional<FrameReport> SlamDriver::process(const RawCloud& cloud, std::size_
   }
   const auto T_base_camera = lookup(tf, names_.base, cloud.frame_id, cloud.stamp_ns, why);
   std::optional<Eigen::Isometry3d> T_odom_base = Eigen::Isometry3d::Identity();
-  if (config_.pipeline.use_odometry) {
+  if (config_->pipeline.use_odometry) {
     T_odom_base = lookup(tf, names_.odom, names_.base, cloud.stamp_ns, why);
   }
   if (!T_base_camera || !T_odom_base) {

@@ -35,17 +35,16 @@ struct PipelineOptions {
   double no_odometry_trans = 0.05;  // m, translation noise std per frame without odometry
   double no_odometry_rot = 0.05;    // rad, rotation noise std per frame without odometry
 
-  void validate() const;
   template <class V>
   void visit(V&& v) {
     v("seed", seed);
-    v("min_landmark_points", min_landmark_points);
-    v("max_landmark_std", max_landmark_std);
-    v("border_margin", border_margin);
-    v("map_landmark_std", map_landmark_std);
+    v("min_landmark_points", min_landmark_points, at_least(1));
+    v("max_landmark_std", max_landmark_std, positive());
+    v("border_margin", border_margin, non_negative());
+    v("map_landmark_std", map_landmark_std, positive());
     v("use_odometry", use_odometry);
-    v("no_odometry_trans", no_odometry_trans);
-    v("no_odometry_rot", no_odometry_rot);
+    v("no_odometry_trans", no_odometry_trans, positive());
+    v("no_odometry_rot", no_odometry_rot, positive());
   }
 };
 
@@ -57,14 +56,23 @@ struct PipelineConfig {
   EkfConfig ekf;
   PipelineOptions pipeline;
 
+  template <class F>
+  void visit_sections(F&& f) {
+    f(features);
+    f(sampler);
+    f(decision);
+    f(ekf);
+    f(pipeline);
+  }
   /// The section names, for refusing unknown ones in a parameter file.
-  static std::vector<std::string> sections();
-  void validate() const;
+  static std::vector<std::string> sections() { return section_names<PipelineConfig>(); }
 };
 
 /// Fills every section from `source` (absent keys keep their defaults) and validates once.
 /// Throws ConfigError naming the first bad key.
-PipelineConfig load_pipeline_config(const ParamSource& source);
+inline Validated<PipelineConfig> load_pipeline_config(const ParamSource& source) {
+  return load_config<PipelineConfig>(source);
+}
 
 /// Milliseconds spent per stage of one frame.
 struct FrameTimings {
@@ -91,7 +99,8 @@ struct FrameReport {
 class Pipeline {
  public:
   /// `map` holds the landmarks of earlier sessions (lifelong mapping) or is empty.
-  Pipeline(const PipelineConfig& config, const Eigen::Isometry3d& T_base_camera,
+  /// A plain config is checked here, once (ConfigError naming the key).
+  Pipeline(const Validated<PipelineConfig>& config, const Eigen::Isometry3d& T_base_camera,
            MapStore map = MapStore());
   Pipeline(const Pipeline&) = delete;  // the decision layer refers to map_
   Pipeline& operator=(const Pipeline&) = delete;

@@ -24,7 +24,9 @@ struct FrameNames {
 
 class SlamDriver {
  public:
-  SlamDriver(const PipelineConfig& config, FrameNames names, MapStore initial_map = MapStore());
+  /// A plain config is checked here, once (ConfigError naming the key).
+  SlamDriver(const Validated<PipelineConfig>& config, FrameNames names,
+             MapStore initial_map = MapStore());
 
   /// Runs one frame. Returns nullopt, with the reason in `why`, when a transform it needs is
   /// missing at the cloud's stamp (the frame is skipped; nothing changes).
@@ -44,7 +46,7 @@ class SlamDriver {
   std::size_t skipped() const { return skipped_; }
 
  private:
-  PipelineConfig config_;
+  Validated<PipelineConfig> config_;
   FrameNames names_;
   MapStore initial_map_;
   std::unique_ptr<Pipeline> pipeline_;
