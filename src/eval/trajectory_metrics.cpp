@@ -36,12 +36,6 @@ std::vector<double> sorted_seconds(const Trajectory& trajectory, const char* nam
   return out;
 }
 
-void check_delta(double delta, DeltaUnit unit) {
-  require(std::isfinite(delta) && delta > 0.0, "delta", "must be > 0");
-  require(unit != DeltaUnit::kFrames || (delta == std::floor(delta) && delta < 1e9), "delta",
-          "must be a whole number of frames");
-}
-
 // evo's matching_time_indices on sorted stamps: for each stamp of `a`, the index into `b` of
 // the nearest stamp within max_diff, or -1.
 std::vector<long> nearest_indices(const std::vector<double>& a, const std::vector<double>& b,
@@ -101,11 +95,6 @@ DeltaUnit parse_delta_unit(const std::string& name) {
   for (const DeltaUnit u : {DeltaUnit::kFrames, DeltaUnit::kMetres, DeltaUnit::kSeconds})
     if (name == delta_unit_name(u)) return u;
   throw std::invalid_argument("delta unit '" + name + "' is not one of frames, m, s");
-}
-
-void EvaluationOptions::validate() const {
-  require(std::isfinite(max_diff_s) && max_diff_s >= 0.0, "max_diff_s", "must be >= 0 s");
-  check_delta(delta, delta_unit);
 }
 
 PosePairs associate(const Trajectory& reference, const Trajectory& estimate, double max_diff_s) {
@@ -168,9 +157,11 @@ std::vector<double> ate_errors(const PosePairs& pairs) {
   return out;
 }
 
-std::vector<std::pair<std::size_t, std::size_t>> rpe_index_pairs(const Trajectory& estimate,
-                                                                 double delta, DeltaUnit unit) {
-  check_delta(delta, unit);
+namespace {
+
+// rpe_index_pairs for a delta already checked.
+std::vector<std::pair<std::size_t, std::size_t>> rpe_steps(const Trajectory& estimate, double delta,
+                                                           DeltaUnit unit) {
   std::vector<std::size_t> ids;
   if (!estimate.empty()) ids.push_back(0);
   double travelled = 0.0;  // m, path since the last id (evo's filter_pairs_by_path)
@@ -194,6 +185,17 @@ std::vector<std::pair<std::size_t, std::size_t>> rpe_index_pairs(const Trajector
   return out;
 }
 
+}  // namespace
+
+std::vector<std::pair<std::size_t, std::size_t>> rpe_index_pairs(const Trajectory& estimate,
+                                                                 double delta, DeltaUnit unit) {
+  EvaluationOptions step;
+  step.delta = delta;
+  step.delta_unit = unit;
+  check_config(step);
+  return rpe_steps(estimate, delta, unit);
+}
+
 std::vector<double> rpe_errors(const PosePairs& pairs,
                                const std::vector<std::pair<std::size_t, std::size_t>>& steps) {
   std::vector<double> out;
@@ -207,8 +209,8 @@ std::vector<double> rpe_errors(const PosePairs& pairs,
 }
 
 TrajectoryEvaluation evaluate_trajectory(const Trajectory& reference, const Trajectory& estimate,
-                                         const EvaluationOptions& options) {
-  options.validate();
+                                         const Validated<EvaluationOptions>& validated) {
+  const EvaluationOptions& options = validated;
   TrajectoryEvaluation out;
   out.aligned = associate(reference, estimate, options.max_diff_s);
   if (options.alignment != Alignment::kNone) {
@@ -222,8 +224,8 @@ TrajectoryEvaluation evaluate_trajectory(const Trajectory& reference, const Traj
   }
   out.ate = ate_errors(out.aligned);
   out.ate_stats = error_stats(out.ate);
-  out.rpe = rpe_errors(out.aligned,
-                       rpe_index_pairs(out.aligned.estimate, options.delta, options.delta_unit));
+  out.rpe =
+      rpe_errors(out.aligned, rpe_steps(out.aligned.estimate, options.delta, options.delta_unit));
   out.rpe_stats = error_stats(out.rpe);
   return out;
 }

@@ -5,12 +5,14 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "signature_slam/common/config.hpp"
 #include "signature_slam/io/trajectory_io.hpp"
 
 namespace signature_slam {
@@ -34,14 +36,23 @@ DeltaUnit parse_delta_unit(const std::string& name);
 
 /// How `evaluate_trajectory` pairs, aligns and steps (defaults as `evo_ape -a` / `evo_rpe`).
 struct EvaluationOptions {
+  static constexpr const char* kSection = "evaluation";
   double max_diff_s = 0.01;               // s, largest stamp difference of a pair (--t_max_diff)
   Alignment alignment = Alignment::kSe3;  // -, estimate onto reference before both errors
   double delta = 1.0;                     // frames, m or s (delta_unit), RPE step (--delta)
   DeltaUnit delta_unit = DeltaUnit::kFrames;  // -, unit of delta (--delta_unit f|m; s is ours)
 
-  /// Throws ConfigError naming the field: max_diff_s finite and >= 0, delta finite and > 0,
-  /// and a whole number for frames.
-  void validate() const;
+  template <class V>
+  void visit(V&& v) {
+    v("max_diff_s", max_diff_s, non_negative());
+    v("alignment", alignment);
+    v("delta", delta, positive());
+    v("delta_unit", delta_unit);
+  }
+  void validate_relations(const RelationCheck& check) const {
+    check(delta_unit != DeltaUnit::kFrames || (delta == std::floor(delta) && delta < 1e9), "delta",
+          delta, "a whole number of frames below 1e9");
+  }
 };
 
 /// Associated poses: reference[k] and estimate[k] are pair k (equal lengths).
@@ -99,8 +110,8 @@ std::vector<double> ate_errors(const PosePairs& pairs);
 /// --all_pairs: consecutive, non-overlapping steps. Frames: i, j = 0, delta, 2 delta, ...
 /// Metres: the next index where the path travelled since the last one (summed distances between
 /// consecutive positions) reaches delta. Seconds (not in evo): the next index whose stamp is at
-/// least delta after the last one's. Throws ConfigError for a bad delta (as
-/// EvaluationOptions::validate) and TrajectoryEvaluationError when there is no pair.
+/// least delta after the last one's. Throws ConfigError for a bad delta (the rules of
+/// EvaluationOptions) and TrajectoryEvaluationError when there is no pair.
 std::vector<std::pair<std::size_t, std::size_t>> rpe_index_pairs(const Trajectory& estimate,
                                                                  double delta, DeltaUnit unit);
 
@@ -122,6 +133,6 @@ struct TrajectoryEvaluation {
 /// the aligned pairs. An SE(3) alignment leaves the RPE unchanged; a Sim(3) one scales it, as
 /// `evo_rpe -as`. Throws ConfigError for bad options, TrajectoryEvaluationError otherwise.
 TrajectoryEvaluation evaluate_trajectory(const Trajectory& reference, const Trajectory& estimate,
-                                         const EvaluationOptions& options);
+                                         const Validated<EvaluationOptions>& options);
 
 }  // namespace signature_slam

@@ -48,7 +48,8 @@ Similarity some_similarity(double scale) {
 TEST(TrajectoryMetrics, RigidlyMovedCopyHasZeroErrorAndTheInverseTransform) {
   const Trajectory reference = wavy_path(60);
   const Similarity g = some_similarity(1.0);
-  const TrajectoryEvaluation e = evaluate_trajectory(reference, moved(reference, g), {});
+  const TrajectoryEvaluation e =
+      evaluate_trajectory(reference, moved(reference, g), EvaluationOptions{});
   EXPECT_EQ(e.ate.size(), 60u);
   EXPECT_LT(e.ate_stats.max, 1e-12);
   EXPECT_LT(e.rpe_stats.max, 1e-12);
@@ -68,7 +69,7 @@ TEST(TrajectoryMetrics, Sim3RecoversTheScaleThatSe3Cannot) {
   EXPECT_NEAR(sim3.alignment.scale, 1.0 / 2.5, 1e-12);
   EXPECT_LT(sim3.ate_stats.max, 1e-11);
   EXPECT_LT(sim3.rpe_stats.max, 1e-11);
-  const TrajectoryEvaluation se3 = evaluate_trajectory(reference, estimate, {});
+  const TrajectoryEvaluation se3 = evaluate_trajectory(reference, estimate, EvaluationOptions{});
   EXPECT_GT(se3.ate_stats.rmse, 0.1);
 }
 
@@ -104,7 +105,7 @@ TEST(TrajectoryMetrics, OffsetsUncorrelatedWithThePathSurviveAlignment) {
     reference.push_back({kStart + k * kFrame, pose(r)});
     estimate.push_back({kStart + k * kFrame, pose(r + d * sx * sy * sz * u)});
   }
-  const TrajectoryEvaluation e = evaluate_trajectory(reference, estimate, {});
+  const TrajectoryEvaluation e = evaluate_trajectory(reference, estimate, EvaluationOptions{});
   EXPECT_TRUE(e.alignment.rotation.isApprox(Eigen::Matrix3d::Identity(), 1e-12));
   EXPECT_LT(e.alignment.translation.norm(), 1e-12);
   EXPECT_NEAR(e.ate_stats.rmse, d, 1e-12);
