@@ -119,13 +119,13 @@ Intrinsics scaled_intrinsics(const SimulatorConfig& cfg) {
                     (cfg.cy + 0.5) * sy - 0.5};
 }
 
-DepthCamera::DepthCamera(const SimulatorConfig& cfg)
-    : k_((cfg.validate(), scaled_intrinsics(cfg))),
-      min_range_(cfg.min_range),
-      max_range_(cfg.max_range),
-      depth_noise_(cfg.depth_noise),
-      colour_noise_(cfg.colour_noise),
-      frame_id_(cfg.camera_frame) {
+DepthCamera::DepthCamera(const Validated<SimulatorConfig>& cfg)
+    : k_(scaled_intrinsics(cfg)),
+      min_range_(cfg->min_range),
+      max_range_(cfg->max_range),
+      depth_noise_(cfg->depth_noise),
+      colour_noise_(cfg->colour_noise),
+      frame_id_(cfg->camera_frame) {
   rays_.reserve(static_cast<std::size_t>(k_.width) * static_cast<std::size_t>(k_.height));
   for (int v = 0; v < k_.height; ++v)
     for (int u = 0; u < k_.width; ++u)

@@ -98,10 +98,10 @@ Eigen::Isometry3d LoopPath::pose_at(double s) const {
   return planar_pose(point(u), std::atan2(d.y(), d.x()));
 }
 
-Odometry::Odometry(const SimulatorConfig& cfg, const Eigen::Isometry3d& T_odom_base0)
-    : translation_noise_((cfg.validate(), cfg.odom_translation_noise)),
-      rotation_noise_(cfg.odom_rotation_noise),
-      rotation_per_metre_(cfg.odom_rotation_per_metre),
+Odometry::Odometry(const Validated<SimulatorConfig>& cfg, const Eigen::Isometry3d& T_odom_base0)
+    : translation_noise_(cfg->odom_translation_noise),
+      rotation_noise_(cfg->odom_rotation_noise),
+      rotation_per_metre_(cfg->odom_rotation_per_metre),
       T_odom_base_(T_odom_base0) {}
 
 const Eigen::Isometry3d& Odometry::advance(const Eigen::Isometry3d& T_prev_next, Rng& rng) {

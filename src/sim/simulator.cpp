@@ -5,7 +5,7 @@
 namespace signature_slam {
 namespace {
 
-Scene build_scene(const SimulatorConfig& cfg, const LoopPath& path, Rng& rng) {
+Scene build_scene(const Validated<SimulatorConfig>& cfg, const LoopPath& path, Rng& rng) {
   Scene scene = build_rooms(cfg);
   place_objects(cfg, path, scene, rng);
   return scene;
@@ -26,13 +26,13 @@ Eigen::Isometry3d kinect_mounting(const SimulatorConfig& cfg) {
   return T;
 }
 
-Simulator::Simulator(const SimulatorConfig& cfg, Rng& rng)
-    : cfg_((cfg.validate(), cfg)),
+Simulator::Simulator(const Validated<SimulatorConfig>& cfg, Rng& rng)
+    : cfg_(*cfg),
       rng_(rng),
-      path_(build_path(cfg_, build_rooms(cfg_))),
-      scene_(build_scene(cfg_, path_, rng_)),
-      camera_(cfg_),
-      odometry_(cfg_, ground_truth(0)),
+      path_(build_path(cfg, build_rooms(cfg))),
+      scene_(build_scene(cfg, path_, rng_)),
+      camera_(cfg),
+      odometry_(cfg, ground_truth(0)),
       T_base_camera_(kinect_mounting(cfg_)) {}
 
 std::size_t Simulator::frame_count() const {

@@ -123,8 +123,8 @@ const char* kind_name(ShapeKind kind) {
 
 }  // namespace
 
-Scene build_rooms(const SimulatorConfig& c) {
-  c.validate();
+Scene build_rooms(const Validated<SimulatorConfig>& validated) {
+  const SimulatorConfig& c = validated;
   Scene scene(to_rgb(c.floor_colour), to_rgb(c.wall_colour), to_rgb(c.ceiling_colour));
   const Eigen::Vector3d size(c.room_length, c.room_width, c.room_height);
   scene.add_room(Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), size));
@@ -139,8 +139,8 @@ Scene build_rooms(const SimulatorConfig& c) {
   return scene;
 }
 
-LoopPath build_path(const SimulatorConfig& c, const Scene& rooms) {
-  c.validate();
+LoopPath build_path(const Validated<SimulatorConfig>& validated, const Scene& rooms) {
+  const SimulatorConfig& c = validated;
   if (!c.waypoints.empty()) {
     std::vector<Eigen::Vector2d> points;
     for (std::size_t i = 0; i + 1 < c.waypoints.size(); i += 2)

@@ -25,6 +25,7 @@ namespace signature_slam {
 
 struct SimulatorConfig {
   static constexpr const char* kSection = "simulator";
+  static constexpr double kHalfPi = 1.5707963267948966;  // rad, the camera_tilt bound
 
   // Scene.
   std::string layout = "one_room";  // name: "one_room", or "two_rooms" side by side along x
@@ -72,47 +73,53 @@ struct SimulatorConfig {
   double odom_rotation_noise = 0.05;      // rad/rad, std of heading error per radian turned
   double odom_rotation_per_metre = 0.02;  // rad/m, std of heading error per metre driven
 
-  void validate() const;
-
   template <class V>
   void visit(V&& v) {
-    v("layout", layout);
-    v("room_length", room_length);
-    v("room_width", room_width);
-    v("room_height", room_height);
-    v("door_width", door_width);
-    v("door_height", door_height);
-    v("boxes", boxes);
-    v("cylinders", cylinders);
-    v("spheres", spheres);
-    v("object_size_min", object_size_min);
+    v("layout", layout, one_of({"one_room", "two_rooms"}));
+    v("room_length", room_length, positive());
+    v("room_width", room_width, positive());
+    v("room_height", room_height, positive());
+    v("door_width", door_width, positive());
+    v("door_height", door_height, positive());
+    v("boxes", boxes, non_negative());
+    v("cylinders", cylinders, non_negative());
+    v("spheres", spheres, non_negative());
+    v("object_size_min", object_size_min, positive());
     v("object_size_max", object_size_max);
-    v("object_clearance", object_clearance);
-    v("floor_colour", floor_colour);
-    v("wall_colour", wall_colour);
-    v("ceiling_colour", ceiling_colour);
-    v("loop_radius", loop_radius);
-    v("waypoints", waypoints);
-    v("laps", laps);
-    v("frames_per_lap", frames_per_lap);
-    v("frame_rate", frame_rate);
-    v("width", width);
-    v("height", height);
-    v("fx", fx);
-    v("fy", fy);
+    v("object_clearance", object_clearance, non_negative());
+    v("floor_colour", floor_colour, each(between(0.0, 255.0)));
+    v("wall_colour", wall_colour, each(between(0.0, 255.0)));
+    v("ceiling_colour", ceiling_colour, each(between(0.0, 255.0)));
+    v("loop_radius", loop_radius, positive());
+    v("waypoints", waypoints,
+      satisfies(is_waypoint_loop,
+                "none, or x y pairs of at least 3 points, consecutive ones more than 1 cm apart"));
+    v("laps", laps, at_least(1));
+    v("frames_per_lap", frames_per_lap, at_least(1));
+    v("frame_rate", frame_rate, positive());
+    v("width", width, between(1, 2048));
+    v("height", height, between(1, 2048));
+    v("fx", fx, positive());
+    v("fy", fy, positive());
     v("cx", cx);
     v("cy", cy);
-    v("camera_height", camera_height);
-    v("camera_tilt", camera_tilt);
-    v("min_range", min_range);
+    v("camera_height", camera_height, positive());
+    v("camera_tilt", camera_tilt, greater_than(-kHalfPi) && less_than(kHalfPi));
+    v("min_range", min_range, non_negative());
     v("max_range", max_range);
-    v("depth_noise", depth_noise);
-    v("colour_noise", colour_noise);
-    v("camera_frame", camera_frame);
-    v("odom_translation_noise", odom_translation_noise);
-    v("odom_rotation_noise", odom_rotation_noise);
-    v("odom_rotation_per_metre", odom_rotation_per_metre);
+    v("depth_noise", depth_noise, non_negative());
+    v("colour_noise", colour_noise, non_negative());
+    v("camera_frame", camera_frame, non_empty());
+    v("odom_translation_noise", odom_translation_noise, non_negative());
+    v("odom_rotation_noise", odom_rotation_noise, non_negative());
+    v("odom_rotation_per_metre", odom_rotation_per_metre, non_negative());
   }
+
+  void validate_relations(const RelationCheck& check) const;
+
+  /// Whether `waypoints` is empty or a closed loop: x y pairs, at least 3 points, consecutive
+  /// points (the last and the first included) more than 1 cm apart.
+  static bool is_waypoint_loop(const std::vector<double>& waypoints);
 };
 
 using Rgb = std::array<std::uint8_t, 3>;
@@ -190,7 +197,7 @@ Intrinsics scaled_intrinsics(const SimulatorConfig& cfg);
 /// data", eq. 10 fitted: sigma_Z = 1.425e-3 Z^2) and Gaussian colour noise.
 class DepthCamera {
  public:
-  explicit DepthCamera(const SimulatorConfig& cfg);  // calls cfg.validate()
+  explicit DepthCamera(const Validated<SimulatorConfig>& cfg);
 
   const Intrinsics& intrinsics() const { return k_; }
   /// The cloud seen from `T_map_camera` (optical frame), in the camera frame: NaN where there is
@@ -240,7 +247,7 @@ class LoopPath {
 /// accumulated into T_odom_base.
 class Odometry {
  public:
-  Odometry(const SimulatorConfig& cfg, const Eigen::Isometry3d& T_odom_base0);  // validates cfg
+  Odometry(const Validated<SimulatorConfig>& cfg, const Eigen::Isometry3d& T_odom_base0);
   const Eigen::Isometry3d& pose() const { return T_odom_base_; }
   /// Moves by the noisy version of T_prev_next (a planar motion of the base).
   const Eigen::Isometry3d& advance(const Eigen::Isometry3d& T_prev_next, Rng& rng);
@@ -260,11 +267,11 @@ struct SimulatedFrame {
 };
 
 /// The configured rooms and doors, without objects.
-Scene build_rooms(const SimulatorConfig& cfg);
+Scene build_rooms(const Validated<SimulatorConfig>& cfg);
 /// The configured loop (the waypoints, or the layout's default: a circle of loop_radius around
 /// the room's centre; in two_rooms a figure-eight through the door). Throws ConfigError naming
 /// simulator/waypoints or simulator/loop_radius when the loop leaves the rooms.
-LoopPath build_path(const SimulatorConfig& cfg, const Scene& rooms);
+LoopPath build_path(const Validated<SimulatorConfig>& cfg, const Scene& rooms);
 /// Adds boxes, cylinders and spheres per room, sizes uniform in [object_size_min,
 /// object_size_max], colours of random hue, on the floor, at least object_clearance from the path
 /// and apart from each other. Throws std::runtime_error when they do not fit.
@@ -277,7 +284,7 @@ class Simulator {
  public:
   /// Throws ConfigError for an invalid config or a path leaving the rooms, std::runtime_error
   /// when the objects cannot be placed clear of the path.
-  Simulator(const SimulatorConfig& cfg, Rng& rng);
+  Simulator(const Validated<SimulatorConfig>& cfg, Rng& rng);
 
   /// Fills `frame` with the next frame; false (frame untouched) after the last one.
   bool next(SimulatedFrame& frame);

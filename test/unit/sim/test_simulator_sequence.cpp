@@ -6,9 +6,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <sstream>
-#include <type_traits>
 
+#include "common/config_values.hpp"
 #include "common/test_data.hpp"
 #include "signature_slam/common/yaml_params.hpp"
 #include "signature_slam/sim/simulator.hpp"
@@ -291,9 +290,9 @@ TEST(SimulatorSequence, PcdWriterRefusesInconsistentCloudsAndBadPaths) {
 }
 
 std::string error_of(const std::string& yaml) {
-  SimulatorConfig cfg;
   try {
-    load_config(YamlParamSource::from_string(yaml, "test.yaml"), cfg);
+    const Validated<SimulatorConfig> cfg =
+        load_config<SimulatorConfig>(YamlParamSource::from_string(yaml, "test.yaml"));
     Rng rng(1);
     Simulator sim(cfg, rng);
   } catch (const std::exception& e) {
@@ -343,35 +342,13 @@ TEST(SimulatorSequence, TooManyObjectsIsAClearError) {
   EXPECT_NE(message.find("cannot place a box"), std::string::npos) << message;
 }
 
-// Compares two configs field by field through visit(): pairs the values by position.
-struct FieldValues {
-  std::vector<std::string> text;
-  template <class T>
-  void operator()(const char* name, const T& value) {
-    std::ostringstream out;
-    out.precision(17);
-    if constexpr (std::is_same_v<T, std::vector<double>>) {
-      for (const double v : value) out << v << ' ';
-    } else if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
-      out << value.transpose();
-    } else {
-      out << value;
-    }
-    text.push_back(std::string(name) + "=" + out.str());
-  }
-};
-
 TEST(SimulatorSequence, SimulatorYamlDocumentsEveryFieldWithItsDefault) {
   // config/simulator.yaml lists every field of the struct, and loading it changes nothing.
   const YamlParamSource source =
       YamlParamSource::from_file(test::repo_file("config/simulator.yaml"));
-  SimulatorConfig loaded, defaults;
-  EXPECT_EQ(source.keys(SimulatorConfig::kSection), field_names(defaults));
-  load_config(source, loaded);
-  FieldValues a, b;
-  loaded.visit(a);
-  defaults.visit(b);
-  EXPECT_EQ(a.text, b.text);
+  EXPECT_EQ(source.keys(SimulatorConfig::kSection), field_names(SimulatorConfig{}));
+  EXPECT_EQ(test::field_values<SimulatorConfig>(load_config<SimulatorConfig>(source)),
+            test::field_values(SimulatorConfig{}));
 }
 
 }  // namespace
