@@ -12,9 +12,9 @@
 #include <optional>
 
 #include "cli.hpp"
+#include "config_file.hpp"
 #include "json.hpp"
 #include "signature_slam/common/stopwatch.hpp"
-#include "signature_slam/common/yaml_params.hpp"
 #include "signature_slam/eval/association_evaluation.hpp"
 #include "signature_slam/ros/cloud_msg.hpp"
 #include "signature_slam/ros/ros_config.hpp"
@@ -38,20 +38,17 @@ const char* const kUsage =
     "  the association scores too (association_evaluation.hpp).\n";
 
 struct Options {
-  PipelineConfig pipeline;
-  RosConfig ros;
+  Validated<PipelineConfig> pipeline;
+  Validated<RosConfig> ros;
 };
 
 Options read_options(const cli::Args& args) {
-  Options options;
-  if (args.has("config")) {
-    const YamlParamSource source = YamlParamSource::from_file(args.get("config"));
-    ros_glue::require_known_sections(source.sections(), "", args.get("config"));
-    options.pipeline = load_pipeline_config(source);
-    load_config(source, options.ros);
-  }
-  if (args.has("cloud-topic")) options.ros.cloud_topic = args.get("cloud-topic");
-  return options;
+  const YamlParamSource source = cli::config_source(args);
+  ros_glue::require_known_sections(source.sections(), "", args.get("config", ""));
+  RosConfig ros;
+  fill_config(source, ros);
+  if (args.has("cloud-topic")) ros.cloud_topic = args.get("cloud-topic");
+  return Options{load_pipeline_config(source), ros};
 }
 
 std::string topics_of(const rosbag::Bag& bag) {
@@ -175,14 +172,14 @@ int run(const cli::Args& args) {
   } catch (const rosbag::BagException& e) {
     throw std::runtime_error(args.get("bag") + ": cannot read bag: " + e.what());
   }
-  if (rosbag::View(bag, rosbag::TopicQuery(options.ros.cloud_topic)).size() == 0) {
-    throw std::runtime_error(args.get("bag") + " has no messages on " + options.ros.cloud_topic +
+  if (rosbag::View(bag, rosbag::TopicQuery(options.ros->cloud_topic)).size() == 0) {
+    throw std::runtime_error(args.get("bag") + " has no messages on " + options.ros->cloud_topic +
                              "; its topics: " + topics_of(bag));
   }
   ros_glue::SlamDriver driver(
-      options.pipeline, {options.ros.map_frame, options.ros.odom_frame, options.ros.base_frame});
+      options.pipeline, {options.ros->map_frame, options.ros->odom_frame, options.ros->base_frame});
   std::optional<AssociationScorer> scorer;
-  run_bag(bag, options.ros.cloud_topic, driver, scorer);
+  run_bag(bag, options.ros->cloud_topic, driver, scorer);
   if (driver.pipeline() == nullptr) throw std::runtime_error("no frame could be processed");
   const std::string map_path =
       args.get("map", std::filesystem::temp_directory_path() /

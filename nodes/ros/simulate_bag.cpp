@@ -2,7 +2,7 @@
 #include <cstdio>
 
 #include "cli.hpp"
-#include "signature_slam/common/yaml_params.hpp"
+#include "config_file.hpp"
 #include "signature_slam/io/trajectory_io.hpp"
 #include "signature_slam/ros/bag_writer.hpp"
 #include "signature_slam/sim/simulator.hpp"
@@ -25,8 +25,7 @@ const char* const kUsage =
 constexpr StampNs kStart = 1'000'000'000;  // ns: tf treats a zero stamp as "latest"
 
 int run(const cli::Args& args) {
-  SimulatorConfig config;
-  if (args.has("config")) load_config(YamlParamSource::from_file(args.get("config")), config);
+  const Validated<SimulatorConfig> config = load_config<SimulatorConfig>(cli::config_source(args));
   const std::string out = args.require("out");
   const std::string truth_path =
       args.get("groundtruth", out.substr(0, out.rfind(".bag")) + ".groundtruth.txt");

@@ -3,9 +3,9 @@
 #include <string>
 
 #include "cli.hpp"
+#include "config_file.hpp"
 #include "json.hpp"
 #include "signature_slam/common/stopwatch.hpp"
-#include "signature_slam/common/yaml_params.hpp"
 #include "signature_slam/display/colour_display.hpp"
 #include "signature_slam/eval/scene_evaluation.hpp"
 #include "signature_slam/io/pcd_io.hpp"
@@ -49,9 +49,7 @@ cli::JsonObject log_posteriors(const FeatureResult& features, const FrameResult&
 }
 
 int run(const cli::Args& args) {
-  PipelineConfig config;
-  if (args.has("config"))
-    config = load_pipeline_config(YamlParamSource::from_file(args.get("config")));
+  const Validated<PipelineConfig> config = load_pipeline_config(cli::config_source(args));
   const RawCloud cloud = load_pcd(args.require("pcd"));
   if (args.has("evaluate") && cloud.labels.empty()) {
     throw std::invalid_argument(args.get("pcd") + " has no label field to --evaluate against");
@@ -59,9 +57,9 @@ int run(const cli::Args& args) {
   if (args.has("colour-within-objects") && !args.has("evaluate")) {
     throw std::invalid_argument("--colour-within-objects needs --evaluate");
   }
-  const FeatureExtractor extractor(config.features);
-  SmcSampler sampler(config.sampler);
-  Rng rng(static_cast<Rng::result_type>(config.pipeline.seed));
+  const FeatureExtractor extractor(config.section(&PipelineConfig::features));
+  SmcSampler sampler(config.section(&PipelineConfig::sampler));
+  Rng rng(static_cast<Rng::result_type>(config->pipeline.seed));
   const Stopwatch total;
   FeatureResult features = extractor.extract(cloud, Eigen::Isometry3d::Identity());
   const std::vector<std::int64_t> objects = args.has("evaluate")
@@ -79,12 +77,12 @@ int run(const cli::Args& args) {
   cli::JsonObject out;
   out.add("clusters", clustering.clusters.size()).add("points", features.obs.size());
   if (args.has("evaluate")) {
-    const SceneScores s = evaluate_scene(cloud, features, clustering.clusters, config.features.leaf,
-                                         mosd_object_label, is_object);
+    const SceneScores s = evaluate_scene(cloud, features, clustering.clusters,
+                                         config->features.leaf, mosd_object_label, is_object);
     out.add("ari", s.scores.ari).add("homogeneity", s.scores.homogeneity);
     out.add("completeness", s.scores.completeness).add("objects", s.objects);
     out.add("evaluated_voxels", s.voxels).add("clusters_on_objects", s.clusters);
-    out.add("log_posterior", log_posteriors(features, clustering, objects, config.sampler));
+    out.add("log_posterior", log_posteriors(features, clustering, objects, config->sampler));
   }
   if (args.has("out")) {
     features.rgb = cluster_rgb(features.obs.size(), clustering.clusters, 60);

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "cli.hpp"
-#include "signature_slam/common/yaml_params.hpp"
+#include "config_file.hpp"
 #include "signature_slam/ekf/ekf.hpp"
 
 namespace {
@@ -88,10 +88,8 @@ int run(int argc, char** argv) {
     return 0;
   }
   args.allow_only({"input", "output", "config", "T-base-camera"});
-  signature_slam::EkfConfig cfg;
-  if (args.has("config"))
-    signature_slam::load_config(signature_slam::YamlParamSource::from_file(args.get("config")),
-                                cfg);
+  const auto cfg = signature_slam::load_config<signature_slam::EkfConfig>(
+      signature_slam::cli::config_source(args));
   Eigen::Isometry3d T_bc = Eigen::Isometry3d::Identity();
   if (args.has("T-base-camera")) {
     std::istringstream words(args.get("T-base-camera"));

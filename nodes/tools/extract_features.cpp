@@ -5,7 +5,7 @@
 #include <string>
 
 #include "cli.hpp"
-#include "signature_slam/common/yaml_params.hpp"
+#include "config_file.hpp"
 #include "signature_slam/features/features.hpp"
 #include "signature_slam/io/pcd_io.hpp"
 
@@ -50,12 +50,9 @@ int main(int argc, char** argv) {
     if (!args.positional().empty()) {
       throw std::invalid_argument("unexpected argument '" + args.positional().front() + "'");
     }
-    signature_slam::FeaturesConfig config;
-    if (args.has("config")) {
-      signature_slam::load_config(signature_slam::YamlParamSource::from_file(args.get("config")),
-                                  config);
-    }
-    const signature_slam::FeatureExtractor extractor(config);
+    const signature_slam::FeatureExtractor extractor(
+        signature_slam::load_config<signature_slam::FeaturesConfig>(
+            signature_slam::cli::config_source(args)));
     const signature_slam::RawCloud cloud = signature_slam::load_pcd(args.require("pcd"));
     const signature_slam::FeatureResult result =
         extractor.extract(cloud, Eigen::Isometry3d::Identity());

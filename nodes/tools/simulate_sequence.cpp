@@ -7,7 +7,7 @@
 #include <string>
 
 #include "cli.hpp"
-#include "signature_slam/common/yaml_params.hpp"
+#include "config_file.hpp"
 #include "signature_slam/io/trajectory_io.hpp"
 #include "signature_slam/sim/simulator.hpp"
 
@@ -59,8 +59,7 @@ int run(int argc, char** argv) {
   if (!args.positional().empty())
     throw std::invalid_argument("unexpected argument '" + args.positional().front() + "'");
   const std::string out_dir = args.require("out");
-  SimulatorConfig cfg;
-  if (args.has("config")) load_config(YamlParamSource::from_file(args.get("config")), cfg);
+  const Validated<SimulatorConfig> cfg = load_config<SimulatorConfig>(cli::config_source(args));
   Rng rng(parse_count("seed", args.get("seed", "1")));
   Simulator sim(cfg, rng);
   const auto limit = args.has("frames") ? parse_count("frames", args.get("frames"))

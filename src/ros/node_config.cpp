@@ -26,9 +26,7 @@ std::vector<std::string> private_sections(const ros::NodeHandle& pnh) {
 RosConfig load_node_config(const ros::NodeHandle& pnh) {
   require_known_sections(private_sections(pnh), pnh.getNamespace() + "/",
                          "the node's private parameters");
-  RosConfig config;
-  load_config(RosParamSource(pnh), config);
-  return config;
+  return load_config<RosConfig>(RosParamSource(pnh));
 }
 
 }  // namespace signature_slam::ros_glue

@@ -163,7 +163,7 @@ bool SlamNode::wait_for_transforms(const RawCloud& cloud) {
   const bool extrinsics =
       tf_.canTransform(ros_config_.base_frame, cloud.frame_id, stamp, timeout, &why);
   const bool odometry =
-      !pipeline_config_.pipeline.use_odometry ||
+      !pipeline_config_->pipeline.use_odometry ||
       tf_.canTransform(ros_config_.odom_frame, ros_config_.base_frame, stamp, timeout, &why);
   return extrinsics && odometry;
 }

@@ -54,7 +54,7 @@ class SlamNode {
 
   ros::NodeHandle nh_, pnh_;
   RosConfig ros_config_;
-  PipelineConfig pipeline_config_;
+  Validated<PipelineConfig> pipeline_config_;
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener listener_;
   tf2_ros::TransformBroadcaster broadcaster_;

@@ -545,15 +545,4 @@ template <class Config>
   return Validated<Config>(std::move(config));
 }
 
-/// Transitional, until every struct declares its rules in visit(): fills `cfg` and checks it.
-template <class Config>
-void load_config(const ParamSource& source, Config& cfg) {
-  fill_config(source, cfg);
-  if constexpr (detail::HasValidate<Config>::value) {
-    cfg.validate();
-  } else {
-    check_config(cfg);
-  }
-}
-
 }  // namespace signature_slam

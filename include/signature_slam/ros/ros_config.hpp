@@ -23,28 +23,19 @@ struct RosConfig {
   double tf_timeout = 0.1;     // s, how long the node waits for a frame's transforms
   int path_max_poses = 10000;  // poses, the ~path message keeps the latest this many
 
-  void validate() const {
-    require(input == "cloud" || input == "images", "ros/input",
-            "must be \"cloud\" or \"images\", got \"" + input + "\"");
-    require(!cloud_topic.empty(), "ros/cloud_topic", "must not be empty");
-    require(!map_frame.empty() && !odom_frame.empty() && !base_frame.empty(), "ros/*_frame",
-            "frame names must not be empty");
-    require(tf_timeout >= 0.0, "ros/tf_timeout", "must be >= 0");
-    require(path_max_poses >= 1, "ros/path_max_poses", "must be >= 1");
-  }
   template <class V>
   void visit(V&& v) {
-    v("input", input);
-    v("cloud_topic", cloud_topic);
+    v("input", input, one_of({"cloud", "images"}));
+    v("cloud_topic", cloud_topic, non_empty());
     v("depth_topic", depth_topic);
     v("colour_topic", colour_topic);
     v("info_topic", info_topic);
-    v("map_frame", map_frame);
-    v("odom_frame", odom_frame);
-    v("base_frame", base_frame);
+    v("map_frame", map_frame, non_empty());
+    v("odom_frame", odom_frame, non_empty());
+    v("base_frame", base_frame, non_empty());
     v("map_path", map_path);
-    v("tf_timeout", tf_timeout);
-    v("path_max_poses", path_max_poses);
+    v("tf_timeout", tf_timeout, non_negative());
+    v("path_max_poses", path_max_poses, at_least(1));
   }
 };
 
