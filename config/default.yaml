@@ -1,23 +1,23 @@
 # Default parameters, one section per module (the kSection of its config struct).
 sampler:
-  alpha: 1.0           # points; DP concentration, weight of a new cluster in the urn
-  rho: 0.5             # probability; each remembered point forgotten per frame (deletion)
-  M: 20                # points; auxiliary points per cluster in the transition (memory)
-  L: 4                 # particles
-  S: 2                 # sweeps per frame: sequential pass plus S - 1 rejuvenation sweeps
-  split_merge: 40      # moves; split-merge proposals per rejuvenation sweep (clusters born in the frame)
+  concentration: 1.0        # points; alpha, DP concentration: weight of a new cluster in the urn
+  deletion_probability: 0.5  # probability; rho, each remembered point is forgotten per frame
+  aux_points: 20            # points; M, auxiliary points per cluster in the transition (memory)
+  particles: 4              # particles; L, particles of the sequential Monte Carlo
+  sweeps: 2                 # sweeps per frame; S: the sequential pass plus S - 1 rejuvenation sweeps
+  split_merge_moves: 40     # moves; split-merge proposals per rejuvenation sweep (clusters born in the frame)
   split_merge_radius: 0.25  # m; a split-merge move acts on the points this close to one point
-  mu0: [0.0, 0.0, 0.0] # m; prior mean of cluster centres (map frame)
-  kappa0: 0.002        # points; strength of mu0 (new-cluster predictive ~0.45 m wide)
-  nu0: 50.0            # points; NIW degrees of freedom, > d + 1 = 4
-  Psi0: [0.0184, 0.0, 0.0,
-         0.0, 0.0184, 0.0,
-         0.0, 0.0, 0.0184]  # m^2; NIW scale, row-major 3x3: prior mean Sigma = (2 cm)^2 I
-  q0: 4.0              # counts; symmetric Dirichlet prior per colour bin
-  a0: 2.0              # Gamma shape of the angle rate lambda
-  b0: 1.0              # angle units; Gamma rate of lambda (prior mean lambda = 2)
-  ess_fraction: 0.5    # fraction of L; resample when ESS < ess_fraction * L
-  threads: 2           # threads over particles; output does not depend on it
+  prior_mean: [0.0, 0.0, 0.0]   # m; mu0, prior mean of cluster centres (map frame)
+  prior_mean_strength: 0.002    # points; kappa0, strength of mu0 (new-cluster predictive ~0.45 m wide)
+  prior_cov_dof: 50.0           # points; nu0, NIW degrees of freedom, > d + 1 = 4
+  prior_cov_scale: [0.0184, 0.0, 0.0,
+                    0.0, 0.0184, 0.0,
+                    0.0, 0.0, 0.0184]  # m^2; Psi0, NIW scale, row-major 3x3: prior mean Sigma = (2 cm)^2 I
+  prior_colour_counts: 4.0      # counts; q0, symmetric Dirichlet prior per colour bin
+  prior_angle_shape: 2.0        # a0, Gamma shape of the angle rate lambda
+  prior_angle_rate: 1.0         # angle units; b0, Gamma rate of lambda (prior mean lambda = 2)
+  ess_fraction: 0.5         # fraction of L; resample when ESS < ess_fraction * L
+  threads: 2                # threads over particles; output does not depend on it
 decision:
   search_radius: 0.8           # m, gate: landmarks whose mean is farther from the cluster mean are never candidates
   use_gaussian_kl: true        # switch, gate on KL(N_o || N_l)
@@ -55,9 +55,9 @@ ekf:
 pipeline:
   seed: 1                    # integer: seed of the one random generator of a run
   min_landmark_points: 30    # points: smaller clusters are shown but never become landmarks
+  max_landmark_std: 0.3      # m: clusters with a larger std along their longest axis (walls, floor) are never mapped
   border_margin: 8           # px: clusters with a point this near the image border (cut by the view) are never mapped; 0 = off
   map_landmark_std: 0.05     # m: position std a landmark of a loaded map (earlier session) enters the filter with
-  max_landmark_std: 0.3      # m: clusters with a larger std along their longest axis (walls, floor) are never mapped
   use_odometry: true         # switch: false runs a constant-pose motion model (no odometry tf)
   no_odometry_trans: 0.05    # m: translation noise std per frame when use_odometry is false
   no_odometry_rot: 0.05      # rad: rotation noise std per frame when use_odometry is false
@@ -78,7 +78,7 @@ features:
   max_depth: 8.0            # m, points with sensor depth z above are dropped
   leaf: 0.03                # m, voxel grid edge (thesis: ~3 cm)
   outlier_removal: false    # switch, statistical outlier removal after the voxel grid
-  outlier_mean_k: 20        # points, neighbours of the mean-distance statistic
+  outlier_neighbours: 20    # points, neighbours of the mean-distance statistic (PCL's MeanK)
   outlier_stddev: 1.0       # standard deviations, mean-distance rejection threshold
   plane_removal: true       # switch, remove dominant planes (floor, walls, table) with RANSAC
   plane_count: 3            # planes, at most this many removed, largest first
@@ -89,5 +89,5 @@ features:
   normal_radius: 0.075      # m, neighbourhood of the normal PCA
   fpfh_radius: 0.10         # m, neighbourhood of SPFH and FPFH weighting (>= normal_radius;
                             #    0.10 keeps a 640x480 frame under 25 ms, 0.15 = 5 leaves costs 1.5x)
-  colour_k: 10              # points, neighbours per colour signature, the point itself included
+  colour_neighbours: 10     # points; k_c, neighbours per colour signature, the point itself included
   threads: 2                # threads, OpenMP threads of the search, normal, FPFH, colour stages

@@ -72,15 +72,20 @@ def process(bag, work, tag, overrides):
 
 
 def merge_yaml(base, overrides):
-    """Replaces `key: value` lines of config/default.yaml's sections with the overrides."""
-    out, section = [], None
+    """Replaces `key: value` lines of config/default.yaml's sections with the overrides; an
+    override whose key is not in the file is an error."""
+    out, section, replaced = [], None, set()
     for line in base.splitlines():
         if line and not line.startswith((" ", "#")) and line.rstrip().endswith(":"):
             section = line.rstrip()[:-1]
         key = line.strip().split(":")[0]
         if section in overrides and line.startswith("  ") and key in overrides[section]:
             line = f"  {key}: {json.dumps(overrides[section][key])}"
+            replaced.add((section, key))
         out.append(line)
+    missing = [f"{s}/{k}" for s in overrides for k in overrides[s] if (s, k) not in replaced]
+    if missing:
+        raise ValueError(f"overrides not in config/default.yaml: {', '.join(missing)}")
     return "\n".join(out) + "\n"
 
 
@@ -286,7 +291,7 @@ def main():
         bag, _ = simulate("room_loop", SEQUENCES["room_loop"], args.work, args.quick)
         rows = []
         for alpha in ALPHAS:
-            summary, files, _ = process(bag, args.work, f"alpha_{alpha}", {"sampler": {"alpha": alpha}})
+            summary, files, _ = process(bag, args.work, f"alpha_{alpha}", {"sampler": {"concentration": alpha}})
             rows.append((alpha, summary, evaluate(bag[:-4] + ".groundtruth.txt", files["est.txt"])))
         lines += sweep_report(rows)
         results["alpha_sweep"] = [{"alpha": a, "landmarks": s["landmarks"], "ate": e["ate"]["rmse"]}

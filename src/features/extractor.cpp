@@ -173,7 +173,7 @@ FeatureResult FeatureExtractor::extract(const RawCloud& cloud,
   if (out.colour && rows.size() < static_cast<std::size_t>(config_.colour_k)) {
     out.obs.angles.resize(0);
     return finish("only " + std::to_string(rows.size()) +
-                  " points have features, fewer than features/colour_k = " +
+                  " points have features, fewer than features/colour_neighbours = " +
                   std::to_string(config_.colour_k));
   }
 

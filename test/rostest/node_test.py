@@ -96,6 +96,9 @@ class SlamNodeTest(unittest.TestCase):
         unknown = run("slam_node", "__name:=unknown_param", "_sampler/alhpa:=2.0", timeout=60)
         self.assertEqual(unknown.returncode, 1)
         self.assertIn("sampler/alhpa: unknown parameter", unknown.stdout + unknown.stderr)
+        renamed = run("slam_node", "__name:=renamed_param", "_sampler/L:=8", timeout=60)
+        self.assertEqual(renamed.returncode, 1)
+        self.assertIn("sampler/L: renamed to sampler/particles", renamed.stdout + renamed.stderr)
         garbage = os.path.join(self.tmp, "garbage.db")
         with open(garbage, "w") as f:
             f.write("this is not a map\n" * 100)

@@ -72,7 +72,7 @@ struct FeaturesConfig {
   double max_depth = 8.0;        // m, points with sensor z above are dropped
   double leaf = 0.03;            // m, voxel grid edge
   bool outlier_removal = false;  // switch, statistical outlier removal after the voxel grid
-  int outlier_mean_k = 20;       // points, neighbours of the mean-distance statistic
+  int outlier_mean_k = 20;       // points, neighbours of the mean-distance statistic (MeanK)
   double outlier_stddev = 1.0;   // standard deviations, mean-distance rejection threshold
   bool plane_removal = true;     // switch, remove dominant planes with RANSAC
   int plane_count = 3;           // planes, at most this many removed, largest first (floor, walls)
@@ -85,7 +85,7 @@ struct FeaturesConfig {
   double plane_contact_height = 0.005;
   double normal_radius = 0.075;  // m, neighbourhood of the normal PCA
   double fpfh_radius = 0.10;     // m, neighbourhood of SPFH and of the FPFH weighting
-  int colour_k = 10;             // points, neighbours per colour signature (self included)
+  int colour_k = 10;             // points, k_c: neighbours per colour signature (self included)
   int threads = 2;               // threads, OpenMP threads of the neighbour and FPFH stages
 
   template <class V>
@@ -94,7 +94,7 @@ struct FeaturesConfig {
     v("max_depth", max_depth);
     v("leaf", leaf, positive());
     v("outlier_removal", outlier_removal);
-    v("outlier_mean_k", outlier_mean_k, at_least(1));
+    v("outlier_neighbours", outlier_mean_k, at_least(1), renamed_from("outlier_mean_k"));
     v("outlier_stddev", outlier_stddev, positive());
     v("plane_removal", plane_removal);
     v("plane_count", plane_count, non_negative());
@@ -104,7 +104,7 @@ struct FeaturesConfig {
     v("plane_contact_height", plane_contact_height, non_negative());
     v("normal_radius", normal_radius, positive());
     v("fpfh_radius", fpfh_radius);
-    v("colour_k", colour_k, at_least(1));
+    v("colour_neighbours", colour_k, at_least(1), renamed_from("colour_k"));
     v("threads", threads, at_least(1));
   }
 

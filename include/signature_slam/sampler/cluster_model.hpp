@@ -45,13 +45,13 @@ struct ClusterPrior {
 
   template <class V>
   void visit(V&& v) {
-    v("mu0", mu0);
-    v("kappa0", kappa0, positive());
-    v("nu0", nu0, greater_than(4.0));  // > d + 1
-    v("Psi0", psi0, positive_definite());
-    v("q0", q0, positive());
-    v("a0", a0, positive());
-    v("b0", b0, positive());
+    v("prior_mean", mu0, renamed_from("mu0"));
+    v("prior_mean_strength", kappa0, positive(), renamed_from("kappa0"));
+    v("prior_cov_dof", nu0, greater_than(4.0), renamed_from("nu0"));  // > d + 1
+    v("prior_cov_scale", psi0, positive_definite(), renamed_from("Psi0"));
+    v("prior_colour_counts", q0, positive(), renamed_from("q0"));
+    v("prior_angle_shape", a0, positive(), renamed_from("a0"));
+    v("prior_angle_rate", b0, positive(), renamed_from("b0"));
   }
 };
 

@@ -39,12 +39,12 @@ struct SamplerConfig {
 
   template <class V>
   void visit(V&& v) {
-    v("alpha", alpha, positive());
-    v("rho", rho, at_least(0.0) && less_than(1.0));
-    v("M", M, non_negative());
-    v("L", L, at_least(1));
-    v("S", S, at_least(1));
-    v("split_merge", split_merge, non_negative());
+    v("concentration", alpha, positive(), renamed_from("alpha"));
+    v("deletion_probability", rho, at_least(0.0) && less_than(1.0), renamed_from("rho"));
+    v("aux_points", M, non_negative(), renamed_from("M"));
+    v("particles", L, at_least(1), renamed_from("L"));
+    v("sweeps", S, at_least(1), renamed_from("S"));
+    v("split_merge_moves", split_merge, non_negative(), renamed_from("split_merge"));
     v("split_merge_radius", split_merge_radius, positive());
     prior.visit(v);
     v("ess_fraction", ess_fraction, between(0.0, 1.0));

@@ -63,13 +63,13 @@ TEST(FeaturesBadInput, CloudSmallerThanANeighbourhood) {
   EXPECT_NE(r.empty_reason.find("neighbourhood"), std::string::npos);
 }
 
-// A 4 cm square at 2 cm leaves gives 9 voxels at most: fewer than colour_k = 10.
+// A 4 cm square at 2 cm leaves gives 9 voxels at most: fewer than colour_neighbours = 10.
 TEST(FeaturesBadInput, ColourKLargerThanTheCloud) {
   RawCloud cloud;
   add_patch(cloud, {0.001, 0.001, 1.0}, {0.038, 0.0, 0.0}, {0.0, 0.038, 0.0}, 0.002, {9, 9, 9});
   const FeatureResult r = run(cloud);
   EXPECT_EQ(r.obs.size(), 0u);
-  EXPECT_NE(r.empty_reason.find("colour_k"), std::string::npos);
+  EXPECT_NE(r.empty_reason.find("features/colour_neighbours"), std::string::npos);
   cloud.rgb.clear();  // without colour k plays no part
   EXPECT_GT(run(cloud).obs.size(), 0u);
 }
@@ -124,7 +124,7 @@ TEST(FeaturesConfig, ValidationNamesTheField) {
   EXPECT_NE(message(c).find("features/fpfh_radius"), std::string::npos);
   c = FeaturesConfig{};
   c.colour_k = 0;
-  EXPECT_NE(message(c).find("features/colour_k"), std::string::npos);
+  EXPECT_NE(message(c).find("features/colour_neighbours"), std::string::npos);
   c = FeaturesConfig{};
   c.max_depth = c.min_depth;
   EXPECT_NE(message(c).find("features/max_depth"), std::string::npos);

@@ -10,6 +10,9 @@
 #include <limits>
 #include <set>
 
+#include "common/config_values.hpp"
+#include "common/test_data.hpp"
+#include "signature_slam/common/yaml_params.hpp"
 #include "signature_slam/pipeline/pipeline.hpp"
 #include "signature_slam/sim/simulator.hpp"
 
@@ -261,6 +264,28 @@ TEST(Pipeline, FramesWithoutPointsAndWithoutOdometry) {
   EXPECT_EQ(pipeline.map().size(), 0u);
   c.pipeline.min_landmark_points = 0;
   EXPECT_THROW(Pipeline(c, mounting()), ConfigError);
+}
+
+// config/default.yaml lists every key of every pipeline section, in visit order, with the
+// struct's default, and names no other section than those and "ros".
+TEST(Pipeline, DefaultYamlListsEveryKeyWithItsDefault) {
+  const auto yaml = YamlParamSource::from_file(test::repo_file("config/default.yaml"));
+  const Validated<PipelineConfig> loaded = load_pipeline_config(yaml);
+  const PipelineConfig defaults;
+  EXPECT_EQ(yaml.keys("features"), field_names(defaults.features));
+  EXPECT_EQ(yaml.keys("sampler"), field_names(defaults.sampler));
+  EXPECT_EQ(yaml.keys("decision"), field_names(defaults.decision));
+  EXPECT_EQ(yaml.keys("ekf"), field_names(defaults.ekf));
+  EXPECT_EQ(yaml.keys("pipeline"), field_names(defaults.pipeline));
+  EXPECT_EQ(test::field_values(loaded->features), test::field_values(defaults.features));
+  EXPECT_EQ(test::field_values(loaded->sampler), test::field_values(defaults.sampler));
+  EXPECT_EQ(test::field_values(loaded->pipeline), test::field_values(defaults.pipeline));
+  std::vector<std::string> sections = PipelineConfig::sections();
+  sections.push_back("ros");
+  std::vector<std::string> present = yaml.sections();
+  std::sort(sections.begin(), sections.end());
+  std::sort(present.begin(), present.end());
+  EXPECT_EQ(present, sections);
 }
 
 }  // namespace

@@ -443,30 +443,32 @@ TEST(ClusterModel, PriorValidationNamesTheField) {
   EXPECT_EQ(message(p), "");
   EXPECT_EQ(message(ClusterPrior{}), "");
   p.nu0 = 4.0;
-  EXPECT_EQ(message(p), "sampler/nu0: expected > 4, got 4");
+  EXPECT_EQ(message(p), "sampler/prior_cov_dof: expected > 4, got 4");
   p = test_prior();
   p.psi0(2, 2) = -1.0;
-  EXPECT_NE(message(p).find("sampler/Psi0: expected a symmetric positive-definite matrix"),
-            std::string::npos);
+  EXPECT_NE(
+      message(p).find("sampler/prior_cov_scale: expected a symmetric positive-definite matrix"),
+      std::string::npos);
   p = test_prior();
   p.psi0(0, 1) = 0.5;
-  EXPECT_NE(message(p).find("sampler/Psi0: expected a symmetric positive-definite matrix"),
-            std::string::npos);
+  EXPECT_NE(
+      message(p).find("sampler/prior_cov_scale: expected a symmetric positive-definite matrix"),
+      std::string::npos);
   p = test_prior();
   p.kappa0 = 0.0;
-  EXPECT_NE(message(p).find("sampler/kappa0"), std::string::npos);
+  EXPECT_NE(message(p).find("sampler/prior_mean_strength"), std::string::npos);
   p = test_prior();
   p.q0 = std::nan("");
-  EXPECT_NE(message(p).find("sampler/q0"), std::string::npos);
+  EXPECT_NE(message(p).find("sampler/prior_colour_counts"), std::string::npos);
   p = test_prior();
   p.a0 = -1.0;
-  EXPECT_NE(message(p).find("sampler/a0"), std::string::npos);
+  EXPECT_NE(message(p).find("sampler/prior_angle_shape"), std::string::npos);
   p = test_prior();
   p.b0 = 0.0;
-  EXPECT_NE(message(p).find("sampler/b0"), std::string::npos);
+  EXPECT_NE(message(p).find("sampler/prior_angle_rate"), std::string::npos);
   p = test_prior();
   p.mu0[1] = std::nan("");
-  EXPECT_NE(message(p).find("sampler/mu0"), std::string::npos);
+  EXPECT_NE(message(p).find("sampler/prior_mean"), std::string::npos);
 }
 
 }  // namespace

@@ -10,6 +10,8 @@
 #include <random>
 #include <set>
 
+#include "common/config_values.hpp"
+#include "signature_slam/common/yaml_params.hpp"
 #include "signature_slam/eval/clustering_metrics.hpp"
 #include "signature_slam/sampler/sampler.hpp"
 
@@ -466,31 +468,48 @@ std::string config_error(SamplerConfig cfg) {
   return "";
 }
 
+// The keys of earlier versions (the thesis's symbols) are refused with the key that replaced them.
+TEST(Sampler, OldKeysNameTheirNewName) {
+  const auto error = test::config_error<SamplerConfig>;
+  EXPECT_EQ(error("sampler: {L: 8}"), "sampler/L: renamed to sampler/particles");
+  EXPECT_EQ(error("sampler: {S: 3}"), "sampler/S: renamed to sampler/sweeps");
+  EXPECT_EQ(error("sampler: {M: 10}"), "sampler/M: renamed to sampler/aux_points");
+  EXPECT_EQ(error("sampler: {q0: 2}"), "sampler/q0: renamed to sampler/prior_colour_counts");
+  EXPECT_EQ(error("sampler: {Psi0: [1, 0, 0, 0, 1, 0, 0, 0, 1]}"),
+            "sampler/Psi0: renamed to sampler/prior_cov_scale");
+  const SamplerConfig loaded = load_config<SamplerConfig>(YamlParamSource::from_string(
+      "sampler: {particles: 8, sweeps: 3, aux_points: 10, prior_colour_counts: 2}"));
+  EXPECT_EQ(loaded.L, 8);
+  EXPECT_EQ(loaded.S, 3);
+  EXPECT_EQ(loaded.M, 10);
+  EXPECT_EQ(loaded.prior.q0, 2.0);
+}
+
 TEST(Sampler, RefusesBadParameters) {
   EXPECT_EQ(config_error(SamplerConfig{}), "");
   SamplerConfig c;
   c.alpha = 0.0;
-  EXPECT_NE(config_error(c).find("sampler/alpha"), std::string::npos);
+  EXPECT_NE(config_error(c).find("sampler/concentration"), std::string::npos);
   c = SamplerConfig{};
   c.rho = 1.0;
-  EXPECT_NE(config_error(c).find("sampler/rho"), std::string::npos);
+  EXPECT_NE(config_error(c).find("sampler/deletion_probability"), std::string::npos);
   c.rho = -0.1;
-  EXPECT_NE(config_error(c).find("sampler/rho"), std::string::npos);
+  EXPECT_NE(config_error(c).find("sampler/deletion_probability"), std::string::npos);
   c = SamplerConfig{};
   c.L = 0;
-  EXPECT_NE(config_error(c).find("sampler/L"), std::string::npos);
+  EXPECT_NE(config_error(c).find("sampler/particles"), std::string::npos);
   c = SamplerConfig{};
   c.S = 0;
-  EXPECT_NE(config_error(c).find("sampler/S"), std::string::npos);
+  EXPECT_NE(config_error(c).find("sampler/sweeps"), std::string::npos);
   c = SamplerConfig{};
   c.M = -1;
-  EXPECT_NE(config_error(c).find("sampler/M"), std::string::npos);
+  EXPECT_NE(config_error(c).find("sampler/aux_points"), std::string::npos);
   c = SamplerConfig{};
   c.prior.nu0 = 4.0;
-  EXPECT_NE(config_error(c).find("sampler/nu0"), std::string::npos);
+  EXPECT_NE(config_error(c).find("sampler/prior_cov_dof"), std::string::npos);
   c = SamplerConfig{};
   c.prior.psi0(1, 1) = 0.0;
-  EXPECT_NE(config_error(c).find("sampler/Psi0"), std::string::npos);
+  EXPECT_NE(config_error(c).find("sampler/prior_cov_scale"), std::string::npos);
   c = SamplerConfig{};
   c.ess_fraction = 1.5;
   EXPECT_NE(config_error(c).find("sampler/ess_fraction"), std::string::npos);
