@@ -87,7 +87,6 @@ features:
   plane_min_points: 500     # points, a smaller plane is kept and stops the removal
   plane_contact_height: 0.005  # m, plane inliers farther than this from it that touch a kept point stay (object bases); >= plane_distance: off
   normal_radius: 0.075      # m, neighbourhood of the normal PCA
-  fpfh_radius: 0.10         # m, neighbourhood of SPFH and FPFH weighting (>= normal_radius;
-                            #    0.10 keeps a 640x480 frame under 25 ms, 0.15 = 5 leaves costs 1.5x)
+  fpfh_radius: 0.10         # m, neighbourhood of SPFH and FPFH weighting (>= normal_radius; cost grows with it)
   colour_neighbours: 10     # points; k_c, neighbours per colour signature, the point itself included
   threads: 2                # threads, OpenMP threads of the search, normal, FPFH, colour stages

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-"""The evaluation of issue #8: simulated sequences through process_bag, trajectories against
-ground truth with evaluate_trajectory, association, compression and speed; an alpha sweep; PNG
-plots under docs/benchmark/ and the generated section of BENCHMARKS.md.
+"""The evaluation of the whole system: simulated sequences through process_bag, trajectories
+against ground truth with evaluate_trajectory, association, compression and speed; a sweep of the
+concentration alpha; PNG plots under docs/benchmark/ and the generated section of BENCHMARKS.md.
 
 Run through scripts/benchmark (which builds first and puts the tools on PATH)."""
 import argparse

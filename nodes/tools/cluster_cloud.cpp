@@ -1,4 +1,4 @@
-// cluster_cloud: features + one sampler step on one PCD (issue 4's quality tool).
+// cluster_cloud: features + one sampler step on one PCD (the clustering-quality tool).
 #include <cstdio>
 #include <string>
 

@@ -1,4 +1,4 @@
-// extract_features: the feature stage (issue 3) on one PCD file. Prints the counts and stage
+// extract_features: the feature stage on one PCD file. Prints the counts and stage
 // times as one line of JSON (the last line), and optionally writes the output points with their
 // features as a PCD.
 #include <cstdio>

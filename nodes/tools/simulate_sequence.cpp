@@ -1,4 +1,4 @@
-// simulate_sequence: writes a simulated Kinect sequence (issue 7) to a folder: one binary PCD per
+// simulate_sequence: writes a simulated Kinect sequence to a folder: one binary PCD per
 // frame (x y z rgb label, camera frame), groundtruth.txt (T_map_base) and odometry.txt
 // (T_odom_base) in TUM format, and objects.txt (the scene's objects, for association scoring).
 #include <cstdio>

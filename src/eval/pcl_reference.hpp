@@ -1,5 +1,5 @@
 // The plain PCL chain that the feature stages replace, as the yardstick of the tests (each
-// replaced stage is checked against it on real data) and of bench_features (issue 3, case 1).
+// replaced stage is checked against it on real data) and of bench_features (its case 1).
 // No PCL in this header; the implementation calls PCL directly with its stock classes.
 #pragma once
 
@@ -26,7 +26,7 @@ features::Fpfh fpfh(const features::PointsF& points, const features::PointsF& no
 /// pcl::KdTreeFLANN::nearestKSearch: the k nearest points of every point (itself included).
 std::vector<std::vector<int>> k_nearest(const features::PointsF& points, int k);
 
-/// The whole plain chain of issue 3 case 1: removeNaN -> VoxelGrid(leaf) ->
+/// The whole plain chain (case 1 of bench_features): removeNaN -> VoxelGrid(leaf) ->
 /// NormalEstimationOMP(normal_radius) -> FPFHEstimationOMP(fpfh_radius) -> k-NN colour lookup
 /// (colour_bin of the k nearest, counted). Returns the number of output points.
 std::size_t chain(const RawCloud& cloud, double leaf, double normal_radius, double fpfh_radius,

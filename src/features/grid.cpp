@@ -1,5 +1,5 @@
 // A uniform grid over the voxel centroids: one radius search per point serves normals, FPFH and
-// colour (issue 3, "search neighbours on the voxel grid"), and exact k-nearest queries.
+// colour, and exact k-nearest queries.
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-// The simulated Kinect (issue 7): per-pixel ray casting with screen-space culling of objects,
+// The simulated Kinect: per-pixel ray casting with screen-space culling of objects,
 // range limits, depth noise sigma(z) = k z^2 and colour noise.
 #include <algorithm>
 #include <cmath>

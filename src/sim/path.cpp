@@ -1,5 +1,5 @@
 // The robot's loop (a circle or a closed Catmull-Rom spline driven at constant speed) and its
-// drifting planar odometry (issue 7).
+// drifting planar odometry.
 #include <algorithm>
 #include <cmath>
 

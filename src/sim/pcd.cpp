@@ -1,4 +1,4 @@
-// Binary PCD v0.7 output of simulated clouds (issue 7), written without PCL: a text header, then
+// Binary PCD v0.7 output of simulated clouds, written without PCL: a text header, then
 // per point x y z (float32), rgb (the 0x00RRGGBB integer stored in a float32, as PCL packs it)
 // and label (uint32), little-endian as on the machines we run on.
 #include <cstring>

@@ -1,4 +1,4 @@
-// Analytic ray casting of the simulator's primitives (issue 7): axis-aligned boxes, vertical
+// Analytic ray casting of the simulator's primitives: axis-aligned boxes, vertical
 // cylinders, spheres, and rooms seen from inside.
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-// The simulated sequence (issue 7): ground-truth poses along the loop, drifting odometry and the
+// The simulated sequence: ground-truth poses along the loop, drifting odometry and the
 // Kinect's clouds, frame by frame.
 #include "signature_slam/sim/simulator.hpp"
 

@@ -1,4 +1,4 @@
-// The simulated world (issue 7): rooms and doors, the robot's loop, and objects placed at random
+// The simulated world: rooms and doors, the robot's loop, and objects placed at random
 // on the floor clear of the loop.
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,5 @@
-// Issue 3 speed targets on the thesis's own scene (milk_cartoon_all_small_clorox.pcd, 640x480):
+// Speed targets of the feature stage on the thesis's own scene (milk_cartoon_all_small_clorox.pcd,
+// 640x480):
 //  1. the plain PCL chain: removeNaN -> VoxelGrid -> NormalEstimationOMP(2.5 leaf) ->
 //     FPFHEstimationOMP(5 leaf) -> 10-NN colour lookup;
 //  2. FeatureExtractor at the same leaf and radii (no crop, no optional filters);

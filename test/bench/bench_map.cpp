@@ -1,4 +1,4 @@
-// Map store and decision layer figures (issue #5): file bytes per landmark at 1,000 and 10,000
+// Map store and decision layer figures: file bytes per landmark at 1,000 and 10,000
 // landmarks (V = 10 colour bins), the decision of one frame of 20 clusters against 1,000 and
 // 10,000 stored landmarks, and save / load times.
 //

@@ -1,4 +1,4 @@
-// Speed of the simulated Kinect (issue 7 target: a 640x480 frame well under 50 ms): one full
+// Speed of the simulated Kinect (target: a 640x480 frame well under 50 ms): one full
 // Simulator::next (odometry, ray casting, noise) per iteration, for both layouts and two sizes.
 #include <benchmark/benchmark.h>
 

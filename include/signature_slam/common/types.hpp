@@ -11,7 +11,7 @@
 namespace signature_slam {
 
 /// The one random generator type of the library. It is always passed in by the caller, seeded
-/// once, so the same seed and the same input give the same output (DEVELOPERS.md).
+/// once, so the same seed and the same input give the same output.
 using Rng = std::mt19937_64;
 
 /// Time stamps inside the library: nanoseconds since an arbitrary epoch (ROS time in the node).

@@ -1,5 +1,5 @@
 // Association quality of a run over a sequence whose points carry ground-truth object ids (the
-// simulator's label field: 0 the room's structure, >= 1 an object), for the evaluation of #8.
+// simulator's label field: 0 the room's structure, >= 1 an object), for scripts/benchmark.
 //
 // Each mapped cluster takes the majority object of the raw points that went into its observation
 // rows. A landmark belongs to the object of the

@@ -80,8 +80,7 @@ struct FeaturesConfig {
   int plane_iterations = 200;    // iterations, RANSAC per plane
   int plane_min_points = 500;    // points, a smaller plane is kept (and stops the removal)
   // m, plane inliers farther than this from their plane that touch an object point stay: the
-  // bases of objects standing on the table. Mean mOSD ARI / homogeneity (seeds 1-4,
-  // BENCHMARKS.md): 0.545 / 0.897 at 5 mm, 0.507 / 0.853 off. >= plane_distance: off.
+  // bases of objects standing on the table (>= plane_distance: off).
   double plane_contact_height = 0.005;
   double normal_radius = 0.075;  // m, neighbourhood of the normal PCA
   double fpfh_radius = 0.10;     // m, neighbourhood of SPFH and of the FPFH weighting

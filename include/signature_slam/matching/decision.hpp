@@ -38,16 +38,12 @@ namespace signature_slam {
 struct DecisionConfig {
   static constexpr const char* kSection = "decision";
 
-  // Gating: a landmark farther than this from the cluster mean is never a candidate.
-  // Wide enough for the drift of a partly seen object's mean between views plus the pose error
-  // before a loop closes: on the simulated room both reach 0.3-0.5 m at the first revisit
-  // (BENCHMARKS.md), and a tighter gate makes a duplicate instead of closing the loop.
-  double search_radius = 0.8;  // m, about 27 voxels of the default 3 cm grid
+  // m, gate: a landmark whose mean is farther from the cluster mean is never a candidate; wide
+  // enough for a partly seen object's drift plus the pose error before a loop closes.
+  double search_radius = 0.8;
   // Per-divergence thresholds and their switches (a candidate must pass every enabled one).
   bool use_gaussian_kl = true;  // switch
-  // nats, KL(N_o || N_l): a whole object against a half view. Clusters that hold whole objects
-  // (sampler/q0 4) differ more in shape between views: in loop.test's second lap a 663-point view
-  // of a mapped object 5 cm from its landmark had 20.1, and 20 made it a duplicate.
+  // nats, KL(N_o || N_l): a whole object against a half view (BENCHMARKS.md, decision).
   double max_gaussian_kl = 25.0;
   bool use_gaussian_w2 = true;      // switch
   double max_gaussian_w2 = 0.5;     // m, W2(N_o, N_l); pose error plus a half-seen object's drift

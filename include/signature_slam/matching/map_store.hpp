@@ -1,11 +1,11 @@
 // The landmark map: an SQLite database with an R*Tree index on the landmark extents.
 //
-// Choice (issue #5): the landmarks live in memory (by id), and an in-memory SQLite database with
+// Design: the landmarks live in memory (by id), and an in-memory SQLite database with
 // the file's schema holds one R*Tree row per landmark; the spatial query of the decision layer is
 // an R*Tree query on it. A row's box is the landmark's extent padded by kBoxPadding and is
 // rewritten only when the extent leaves it (or it grows too loose), so the many small updates of
 // matched landmarks touch only memory; their rows are written when the map is saved (an R*Tree
-// row update costs about 0.1 ms on this machine, an in-memory update nothing). `save` then copies
+// row update is a delete and a reinsert in the tree: BENCHMARKS.md, decision). `save` then copies
 // the database page by page (SQLite backup API) into a temporary file in the target's directory,
 // fsyncs it, renames it over the target and fsyncs the directory: a crash or an exception at any
 // point leaves the previous file intact. `load` reads the file read-only, checks it (SQLite

@@ -20,28 +20,23 @@ namespace signature_slam {
 /// signatures of ~10 counts over ~10 bins, angle signatures about 0..2. Their keys are in the
 /// sampler's section.
 struct ClusterPrior {
-  // m, prior mean of cluster centres. Map-frame origin: with kappa0 tiny it only matters as the
-  // centre of the (very broad) new-cluster predictive.
+  // m, mu0: prior mean of cluster centres, the map-frame origin; with kappa0 this small it only
+  // centres the (very broad) new-cluster predictive.
   Eigen::Vector3d mu0 = Eigen::Vector3d::Zero();
-  // points, strength of mu0: 0.002 makes the new-cluster position predictive about 0.45 m wide
-  // (std ~ sqrt(Psi0 / ((nu0 - 2) kappa0))), i.e. spread over a table-top scene.
+  // points, kappa0: strength of mu0; makes the new-cluster position predictive about 0.45 m wide
+  // (std ~ sqrt(Psi0 / ((nu0 - 2) kappa0))), spread over a table-top scene.
   double kappa0 = 0.002;
-  // points, > d + 1. 50 pseudo-points hold a cluster near the prior shape until it has about as
-  // many points. With the closed-form marginals, merging two touching mOSD objects lowers the
-  // posterior for every nu0 in 6-200 and (2-7 cm)^2 tried; splitting most objects raises it.
-  // With split-merge moves nu0 = 10 did no better (homogeneity 0.81-0.87 against 0.83-0.87).
+  // points, nu0 > d + 1: pseudo-points that hold a cluster near the prior shape until it has
+  // about as many points of its own.
   double nu0 = 50.0;
-  // m^2, NIW scale: prior mean of Sigma Psi0 / (nu0 - 4) = (2 cm)^2 I, an object part at a
-  // 3 cm voxel; (3 cm)^2 lowered the homogeneity on the mOSD scenes (0.76-0.83).
+  // m^2, Psi0: NIW scale; prior mean of Sigma Psi0 / (nu0 - 4) = (2 cm)^2 I, an object part at a
+  // 3 cm voxel.
   Eigen::Matrix3d psi0 = Eigen::Matrix3d::Identity() * 0.0184;
-  // counts, symmetric Dirichlet per colour bin. Printed packaging mixes colours within one object;
-  // a small q0 makes each cluster's colours sharp, so objects are cut along their prints. Mean
-  // mOSD ARI / homogeneity (seeds 1-4, BENCHMARKS.md) for q0 = 0.5, 2, 3, 4, 6, 8: 0.31 / 0.905,
-  // 0.45 / 0.903, 0.51 / 0.900, 0.55 / 0.897, 0.58 / 0.867, 0.58 / 0.859: from 6 on, touching
-  // objects merge. In the simulated rooms 4 also matched better than 0.5 (scripts/benchmark).
+  // counts, q0: symmetric Dirichlet per colour bin; smaller values cut printed objects along
+  // their prints, larger ones merge touching objects (BENCHMARKS.md, clustering).
   double q0 = 4.0;
-  double a0 = 2.0;  // shape of the Gamma prior of lambda
-  double b0 = 1.0;  // angle units, rate of that prior: prior mean lambda = 2 (mean angle 0.5)
+  double a0 = 2.0;  // a0: shape of the Gamma prior of lambda
+  double b0 = 1.0;  // angle units, b0: rate of that prior; prior mean lambda = 2 (mean angle 0.5)
 
   template <class V>
   void visit(V&& v) {

@@ -18,20 +18,15 @@ namespace signature_slam {
 struct SamplerConfig {
   static constexpr const char* kSection = "sampler";
 
-  double alpha = 1.0;  // points, DP concentration: weight of a new cluster in the urn
-  double rho = 0.5;    // probability, each remembered point forgotten per frame (deletion)
-  int M = 20;          // points, auxiliary points per cluster in the transition (memory)
-  // particles. L = 4 and S = 2 (with 2 threads) keep a 2,400-point frame under 15 ms; on data
-  // drawn from the model more particles or sweeps did not raise the ARI (BENCHMARKS.md).
-  int L = 4;
-  int S = 2;  // sweeps per frame: the sequential pass plus S - 1 rejuvenation sweeps
-  // moves, split-merge proposals per rejuvenation sweep (before its Gibbs sweep; on clusters born
-  // in the frame). On the ten mOSD scenes (5 seeds) 0 / 20 / 40 / 60 moves gave mean homogeneity
-  // 0.79 / 0.86 / 0.88 / 0.89 and ARI 0.67 / 0.62 / 0.57 / 0.54: the chain moves towards the
-  // posterior, which splits objects into parts; 40 costs about 1.4x the first frame's time.
+  double alpha = 1.0;  // points, alpha: DP concentration, the weight of a new cluster in the urn
+  double rho = 0.5;    // probability, rho: each remembered point is forgotten per frame (deletion)
+  int M = 20;          // points, M: auxiliary points per cluster in the transition (memory)
+  int L = 4;           // particles, L; more did not raise the ARI (BENCHMARKS.md, sampler)
+  int S = 2;           // sweeps per frame, S: the sequential pass plus S - 1 rejuvenation sweeps
+  // moves, split-merge proposals per rejuvenation sweep, on the clusters born in the frame.
   int split_merge = 40;
-  // m, a move acts on the points this close to a random point: a few object sizes (objects are
-  // 5-30 cm), so that one move can separate two touching objects; 0.15 / 0.35 did worse than 0.25.
+  // m, a move acts on the points this close to a random point: a few object sizes, so that one
+  // move can separate two touching objects.
   double split_merge_radius = 0.25;
   ClusterPrior prior;         // G0, the base measure of new clusters (cluster_model.hpp)
   double ess_fraction = 0.5;  // fraction of L, resample when ESS < ess_fraction * L

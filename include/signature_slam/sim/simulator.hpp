@@ -1,4 +1,4 @@
-// A seeded Kinect simulator with known ground truth (issue 7): a room (or two rooms joined by a
+// A seeded Kinect simulator with known ground truth: a room (or two rooms joined by a
 // door) with a floor, walls and coloured objects, a robot driving a loop several times with a
 // Kinect 0.5 m above its base, depth noise growing with range, and drifting odometry.
 //

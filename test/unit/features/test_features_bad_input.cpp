@@ -1,4 +1,4 @@
-// FeatureExtractor on bad input (issue 3): empty, all-NaN, infinite, too small, k larger than
+// FeatureExtractor on bad input: empty, all-NaN, infinite, too small, k larger than
 // the cloud, malformed clouds and transforms, invalid configuration. Never a crash, never NaN.
 #include <gtest/gtest.h>
 
