@@ -26,6 +26,7 @@ set(SIGNATURE_SLAM_CORE_SOURCES
   src/io/depth_image.cpp
   src/io/image_io.cpp
   src/io/pcd_io.cpp
+  src/io/pcd_write.cpp
   src/io/rgbd_sequence.cpp
   src/io/trajectory_io.cpp
   src/matching/decision.cpp
@@ -52,7 +53,6 @@ set(SIGNATURE_SLAM_SIM_SOURCES
   src/sim/camera.cpp
   src/sim/config.cpp
   src/sim/path.cpp
-  src/sim/pcd.cpp
   src/sim/scene.cpp
   src/sim/simulator.cpp
   src/sim/world.cpp)

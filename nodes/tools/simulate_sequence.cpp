@@ -8,6 +8,7 @@
 
 #include "cli.hpp"
 #include "config_file.hpp"
+#include "signature_slam/io/pcd_io.hpp"
 #include "signature_slam/io/trajectory_io.hpp"
 #include "signature_slam/sim/simulator.hpp"
 
@@ -71,7 +72,7 @@ int run(int argc, char** argv) {
   while (truth.size() < limit && sim.next(frame)) {
     char name[32];
     std::snprintf(name, sizeof name, "/frame_%06zu.pcd", frame.index);
-    write_pcd(out_dir + name, frame.cloud);
+    save_pcd(out_dir + name, frame.cloud);
     truth.push_back({frame.stamp_ns, frame.T_map_base});
     odom.push_back({frame.stamp_ns, frame.T_odom_base});
   }

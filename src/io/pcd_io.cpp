@@ -1,5 +1,5 @@
-// PCD input through pcl::io (every DATA encoding the PCL writer produces) and a small binary
-// PCD writer for the features of a frame.
+// PCD input through pcl::io (every DATA encoding the PCL writer produces); the writers are in
+// pcd_write.cpp.
 #include "signature_slam/io/pcd_io.hpp"
 
 #include <pcl/PCLPointCloud2.h>
@@ -72,35 +72,6 @@ RawCloud load_pcd(const std::string& path) {
     if (label != nullptr) cloud.labels[i] = read_at<std::uint32_t>(blob, i, label->offset);
   }
   return cloud;
-}
-
-void save_features_pcd(const std::string& path, const FeatureResult& result) {
-  const Observations& obs = result.obs;
-  const bool colour = obs.has_colour();
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error("save_features_pcd: cannot write " + path);
-  const std::string bins = std::to_string(kColourBins);
-  out << "# .PCD v0.7 - signature_slam features\nVERSION 0.7\n"
-      << "FIELDS x y z" << (colour ? " rgb" : "") << " angle voxel" << (colour ? " colour" : "")
-      << "\nSIZE 4 4 4" << (colour ? " 4" : "") << " 4 4" << (colour ? " 4" : "") << "\nTYPE F F F"
-      << (colour ? " U" : "") << " F I" << (colour ? " I" : "") << "\nCOUNT 1 1 1"
-      << (colour ? " 1" : "") << " 1 1" << (colour ? " " + bins : "") << "\nWIDTH " << obs.size()
-      << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << obs.size() << "\nDATA binary\n";
-  const auto put = [&out](auto value) {
-    out.write(reinterpret_cast<const char*>(&value), sizeof(value));
-  };
-  for (std::size_t r = 0; r < obs.size(); ++r) {
-    const auto row = static_cast<Eigen::Index>(r);
-    for (int d = 0; d < 3; ++d) put(static_cast<float>(obs.positions(row, d)));
-    if (colour) {
-      put(static_cast<std::uint32_t>((result.rgb[3 * r] << 16) | (result.rgb[3 * r + 1] << 8) |
-                                     result.rgb[3 * r + 2]));
-    }
-    put(static_cast<float>(obs.angles[row]));
-    put(static_cast<std::int32_t>(obs.voxel[r]));
-    for (int b = 0; colour && b < obs.colour_bins(); ++b) put(obs.colour_counts(row, b));
-  }
-  if (!out) throw std::runtime_error("save_features_pcd: write failed for " + path);
 }
 
 }  // namespace signature_slam

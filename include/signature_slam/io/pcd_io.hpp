@@ -1,5 +1,5 @@
-// Reading Kinect PCD files into RawCloud and writing the features of a frame as a PCD.
-// No PCL in this header.
+// Reading Kinect PCD files into RawCloud, and writing clouds and the features of a frame as
+// binary PCD files. No PCL in this header.
 #pragma once
 
 #include <string>
@@ -14,6 +14,11 @@ namespace signature_slam {
 /// organisation (width x height) and NaN points. Throws std::runtime_error naming the file when
 /// it cannot be read or lacks x, y or z.
 RawCloud load_pcd(const std::string& path);
+
+/// Writes `cloud` as a binary PCD v0.7 file with fields x y z rgb (packed as PCL does) label, its
+/// organisation kept; rgb and label are 0 when the cloud has none. Throws std::invalid_argument
+/// for a malformed cloud and std::runtime_error naming the file when it cannot be written.
+void save_pcd(const std::string& path, const RawCloud& cloud);
 
 /// Writes the output points of `result` as a binary PCD (unorganised, map frame): fields
 /// x y z (float), rgb (packed, only with colour), angle (float, a), voxel (int32) and colour

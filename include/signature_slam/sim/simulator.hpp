@@ -313,8 +313,4 @@ class Simulator {
 /// The Kinect mounting of `cfg` as T_base_camera (optical frame).
 Eigen::Isometry3d kinect_mounting(const SimulatorConfig& cfg);
 
-/// Writes `cloud` as a binary PCD v0.7 file with fields x y z rgb (packed as PCL does) label;
-/// rgb and label are 0 when the cloud has none. Throws std::runtime_error naming the file.
-void write_pcd(const std::string& path, const RawCloud& cloud);
-
 }  // namespace signature_slam

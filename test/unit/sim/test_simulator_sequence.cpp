@@ -1,11 +1,8 @@
 // The simulated sequence: determinism per seed, the loop revisiting the same poses, odometry
-// drift statistics, object placement and labels, PCD output, and bad configurations.
+// drift statistics, object placement and labels, and bad configurations.
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
 
 #include "common/config_values.hpp"
 #include "common/test_data.hpp"
@@ -236,57 +233,6 @@ TEST(SimulatorSequence, LabelsNameTheSurfaceEachPointLiesOn) {
     }
   }
   EXPECT_GT(object_points, 100);
-}
-
-TEST(SimulatorSequence, WritesBinaryPcdThatReadsBack) {
-  // An independent parse: header lines up to "DATA binary", then 20 bytes per point.
-  RawCloud cloud;
-  cloud.width = 2;
-  cloud.height = 1;
-  cloud.xyz = {1.5f, -2.0f, 3.25f, std::nanf(""), std::nanf(""), std::nanf("")};
-  cloud.rgb = {255, 128, 1, 0, 0, 0};
-  cloud.labels = {7, 0};
-  const std::string path = ::testing::TempDir() + "/sim_test.pcd";
-  write_pcd(path, cloud);
-  std::ifstream in(path, std::ios::binary);
-  std::string line, header;
-  while (std::getline(in, line) && line != "DATA binary") header += line + "\n";
-  EXPECT_NE(header.find("FIELDS x y z rgb label\n"), std::string::npos);
-  EXPECT_NE(header.find("WIDTH 2\nHEIGHT 1\n"), std::string::npos);
-  EXPECT_NE(header.find("POINTS 2\n"), std::string::npos);
-  char data[40];
-  in.read(data, 40);
-  ASSERT_EQ(in.gcount(), 40);
-  float xyz[3];
-  std::uint32_t rgb = 0, label = 0;
-  std::memcpy(xyz, data, 12);
-  std::memcpy(&rgb, data + 12, 4);
-  std::memcpy(&label, data + 16, 4);
-  EXPECT_EQ(xyz[2], 3.25f);
-  EXPECT_EQ(rgb, (255u << 16) | (128u << 8) | 1u);
-  EXPECT_EQ(label, 7u);
-  std::memcpy(xyz, data + 20, 12);
-  EXPECT_TRUE(std::isnan(xyz[0]));
-  EXPECT_EQ(in.peek(), EOF);
-  std::remove(path.c_str());
-}
-
-TEST(SimulatorSequence, PcdWriterRefusesInconsistentCloudsAndBadPaths) {
-  RawCloud cloud;
-  cloud.width = 3;
-  cloud.height = 1;
-  cloud.xyz = {0, 0, 1, 0, 0, 2};
-  EXPECT_THROW(write_pcd(::testing::TempDir() + "/x.pcd", cloud), std::invalid_argument);
-  cloud.width = 2;
-  cloud.labels = {1};
-  EXPECT_THROW(write_pcd(::testing::TempDir() + "/x.pcd", cloud), std::invalid_argument);
-  cloud.labels.clear();
-  try {
-    write_pcd("/nonexistent/dir/x.pcd", cloud);
-    FAIL() << "no exception";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/x.pcd"), std::string::npos);
-  }
 }
 
 std::string error_of(const std::string& yaml) {
