@@ -111,12 +111,9 @@ Intrinsics scaled_intrinsics(const SimulatorConfig& cfg) {
   const double sx = cfg.width / 640.0;
   const double sy = cfg.height / 480.0;
   // Pixel centres scale about the image corner: u + 0.5 is a continuous coordinate.
-  return Intrinsics{cfg.width,
-                    cfg.height,
-                    cfg.fx * sx,
-                    cfg.fy * sy,
-                    (cfg.cx + 0.5) * sx - 0.5,
-                    (cfg.cy + 0.5) * sy - 0.5};
+  const PinholeIntrinsics pinhole{cfg.fx * sx, cfg.fy * sy, (cfg.cx + 0.5) * sx - 0.5,
+                                  (cfg.cy + 0.5) * sy - 0.5};
+  return Intrinsics{pinhole, cfg.width, cfg.height};
 }
 
 DepthCamera::DepthCamera(const Validated<SimulatorConfig>& cfg)

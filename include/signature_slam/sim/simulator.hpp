@@ -20,6 +20,7 @@
 
 #include "signature_slam/common/config.hpp"
 #include "signature_slam/common/types.hpp"
+#include "signature_slam/io/depth_image.hpp"
 
 namespace signature_slam {
 
@@ -182,11 +183,10 @@ class Scene {
   std::vector<SceneObject> objects_;
 };
 
-/// Pinhole intrinsics of the simulated image.
-struct Intrinsics {
-  int width = 0;                                  // px
-  int height = 0;                                 // px
-  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;  // px
+/// The simulated image: its pinhole model (io/depth_image.hpp) and its size.
+struct Intrinsics : PinholeIntrinsics {
+  int width = 0;   // px
+  int height = 0;  // px
 };
 
 /// The configured 640x480 intrinsics scaled to cfg.width x cfg.height (pixel centres kept).
