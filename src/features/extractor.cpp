@@ -1,28 +1,19 @@
 // FeatureExtractor: the stages of features/stages.hpp chained into one frame's observations
 // (thesis Algorithm 2 lines 2-3, Figure 10; MODEL.md section 1).
-#include <chrono>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
 #include "features/stages.hpp"
+#include "signature_slam/common/stopwatch.hpp"
 #include "signature_slam/features/features.hpp"
 
 namespace signature_slam {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 // leaves: a plane point touches a kept point closer than this (the centroids of adjacent voxels
 // are about one leaf apart).
 constexpr double kContactLeaves = 1.5;
-
-double ms_since(Clock::time_point& start) {
-  const Clock::time_point now = Clock::now();
-  const double ms = std::chrono::duration<double, std::milli>(now - start).count();
-  start = now;
-  return ms;
-}
 
 void check_input(const RawCloud& cloud, const Eigen::Isometry3d& T_map_sensor) {
   const std::string where = "features: cloud ";
@@ -73,13 +64,13 @@ Kept compact(const features::VoxelGrid& grid, const std::vector<std::uint8_t>& k
 // Stages 3-4: the optional statistical outlier and plane removal; the voxels they keep.
 std::vector<std::uint8_t> optional_filters(const FeaturesConfig& config,
                                            const features::VoxelGrid& grid, FeatureResult& out,
-                                           Clock::time_point& t) {
+                                           Stopwatch& stage) {
   std::vector<std::uint8_t> keep(out.counts.voxels, 1);
   if (config.outlier_removal) {
     out.counts.outliers_removed =
         features::remove_outliers(grid.points, keep, config.outlier_mean_k, config.outlier_stddev);
   }
-  out.ms.outliers = ms_since(t);
+  out.ms.outliers = stage.lap();
   if (config.plane_removal) {
     const std::vector<std::uint8_t> keep_before = keep;
     const auto planes = features::remove_planes(
@@ -93,7 +84,7 @@ std::vector<std::uint8_t> optional_filters(const FeaturesConfig& config,
       out.counts.plane_points_removed -= out.counts.plane_contacts_kept;
     }
   }
-  out.ms.planes = ms_since(t);
+  out.ms.planes = stage.lap();
   return keep;
 }
 
@@ -124,8 +115,8 @@ FeatureExtractor::FeatureExtractor(Validated<FeaturesConfig> config) : config_(*
 FeatureResult FeatureExtractor::extract(const RawCloud& cloud,
                                         const Eigen::Isometry3d& T_map_sensor) const {
   check_input(cloud, T_map_sensor);
-  const Clock::time_point begin = Clock::now();
-  Clock::time_point t = begin;
+  const Stopwatch total;
+  Stopwatch stage;
   FeatureResult out;
   out.colour = cloud.has_colour();
   out.obs.stamp_ns = cloud.stamp_ns;
@@ -135,28 +126,28 @@ FeatureResult FeatureExtractor::extract(const RawCloud& cloud,
 
   const auto finish = [&](const std::string& reason) {
     out.empty_reason = reason;
-    out.ms.total = std::chrono::duration<double, std::milli>(Clock::now() - begin).count();
+    out.ms.total = total.ms();
     return std::move(out);
   };
   const auto in_range =
       features::crop(cloud, config_.min_depth, config_.max_depth, out.counts.finite_points);
   out.counts.in_range_points = in_range.size();
-  out.ms.crop = ms_since(t);
+  out.ms.crop = stage.lap();
   if (in_range.empty()) return finish("no finite point within the depth range");
 
   const features::VoxelGrid grid =
       features::voxel_downsample(cloud, in_range, config_.leaf, config_.threads);
   out.counts.voxels = static_cast<std::size_t>(grid.points.rows());
-  out.ms.voxel = ms_since(t);
-  const Kept kept = compact(grid, optional_filters(config_, grid, out, t));
+  out.ms.voxel = stage.lap();
+  const Kept kept = compact(grid, optional_filters(config_, grid, out, stage));
   const features::PointGrid search(kept.points, static_cast<float>(config_.fpfh_radius));
   const features::Neighbourhoods nb =
       search.radius_neighbours(static_cast<float>(config_.fpfh_radius), config_.threads);
-  out.ms.neighbours = ms_since(t);
+  out.ms.neighbours = stage.lap();
   std::vector<std::uint8_t> valid;
   const features::PointsF normals = features::estimate_normals(
       kept.points, nb, static_cast<float>(config_.normal_radius), valid, config_.threads);
-  out.ms.normals = ms_since(t);
+  out.ms.normals = stage.lap();
   const features::Fpfh fpfh =
       features::compute_fpfh(kept.points, normals, nb, valid, config_.threads);
   std::vector<std::uint32_t> rows;  // kept point of each output row
@@ -168,7 +159,7 @@ FeatureResult FeatureExtractor::extract(const RawCloud& cloud,
   for (std::size_t r = 0; r < rows.size(); ++r) {
     out.obs.angles[static_cast<Eigen::Index>(r)] = features::angle_scalar(fpfh.row(rows[r]).data());
   }
-  out.ms.fpfh = ms_since(t);
+  out.ms.fpfh = stage.lap();
   if (rows.empty()) return finish("no point has a full neighbourhood (normal and FPFH)");
   if (out.colour && rows.size() < static_cast<std::size_t>(config_.colour_k)) {
     out.obs.angles.resize(0);
@@ -186,7 +177,7 @@ FeatureResult FeatureExtractor::extract(const RawCloud& cloud,
       for (std::size_t d = 0; d < 3; ++d) out.rgb.push_back(kept.rgb[3 * rows[r] + d]);
     }
   }
-  out.ms.colour = ms_since(t);
+  out.ms.colour = stage.lap();
 
   place_rows(kept, rows, grid, T_map_sensor, out);
   return finish("");
