@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "signature_slam/ros/cloud_msg.hpp"
+#include "signature_slam/ros/stamp.hpp"
 
 namespace signature_slam::ros_glue {
 
@@ -35,7 +36,7 @@ void BagWriter::write_transform(const std::string& parent, const std::string& ch
   geometry_msgs::TransformStamped transform = tf2::eigenToTransform(T_parent_child);
   transform.header.frame_id = parent;
   transform.child_frame_id = child;
-  transform.header.stamp.fromNSec(static_cast<std::uint64_t>(stamp));
+  transform.header.stamp = to_ros_time(stamp);
   tf2_msgs::TFMessage msg;
   msg.transforms.push_back(transform);
   bag_.write(is_static ? "/tf_static" : "/tf", transform.header.stamp, msg);

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "signature_slam/io/depth_image.hpp"
+#include "signature_slam/ros/stamp.hpp"
 
 namespace signature_slam::ros_glue {
 namespace {
@@ -86,7 +87,7 @@ RawCloud from_message(const sensor_msgs::PointCloud2& msg) {
   cloud.width = msg.width;
   cloud.height = msg.height;
   cloud.frame_id = msg.header.frame_id;
-  cloud.stamp_ns = static_cast<StampNs>(msg.header.stamp.toNSec());
+  cloud.stamp_ns = to_stamp_ns(msg.header.stamp);
   const std::size_t n = std::size_t{msg.width} * msg.height;
   cloud.xyz.resize(3 * n);
   if (rgb != nullptr) cloud.rgb.resize(3 * n);
@@ -152,7 +153,7 @@ RawCloud from_images(const sensor_msgs::Image& depth, const sensor_msgs::Image* 
   const PinholeIntrinsics k{info.K[0], info.K[4], info.K[2], info.K[5]};
   RawCloud cloud = back_project(image, rgb.empty() ? nullptr : rgb.data(), k);
   cloud.frame_id = depth.header.frame_id;
-  cloud.stamp_ns = static_cast<StampNs>(depth.header.stamp.toNSec());
+  cloud.stamp_ns = to_stamp_ns(depth.header.stamp);
   return cloud;
 }
 
@@ -164,7 +165,7 @@ sensor_msgs::PointCloud2 to_message(const RawCloud& cloud) {
   }
   sensor_msgs::PointCloud2 msg;
   msg.header.frame_id = cloud.frame_id;
-  msg.header.stamp.fromNSec(static_cast<std::uint64_t>(cloud.stamp_ns));
+  msg.header.stamp = to_ros_time(cloud.stamp_ns);
   sensor_msgs::PointCloud2Modifier modifier(msg);
   if (cloud.has_colour()) {
     modifier.setPointCloud2FieldsByString(2, "xyz", "rgb");

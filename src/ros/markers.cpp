@@ -5,6 +5,7 @@
 #include "signature_slam/display/colour_display.hpp"
 #include "signature_slam/display/ellipsoid.hpp"
 #include "signature_slam/ros/cloud_msg.hpp"
+#include "signature_slam/ros/stamp.hpp"
 
 namespace signature_slam::ros_glue {
 namespace {
@@ -76,7 +77,7 @@ sensor_msgs::PointCloud2 cluster_points(const FrameReport& report, const std::st
   cloud.width = static_cast<std::uint32_t>(positions.rows());
   cloud.height = 1;
   cloud.frame_id = frame;
-  cloud.stamp_ns = static_cast<StampNs>(stamp.toNSec());
+  cloud.stamp_ns = to_stamp_ns(stamp);
   cloud.xyz.resize(3 * static_cast<std::size_t>(positions.rows()));
   for (Eigen::Index i = 0; i < positions.rows(); ++i)
     for (int k = 0; k < 3; ++k) cloud.xyz[3 * i + k] = static_cast<float>(positions(i, k));

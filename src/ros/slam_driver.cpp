@@ -3,15 +3,15 @@
 #include <tf2/exceptions.h>
 #include <tf2_eigen/tf2_eigen.h>
 
+#include "signature_slam/ros/stamp.hpp"
+
 namespace signature_slam::ros_glue {
 namespace {
 
 std::optional<Eigen::Isometry3d> lookup(const tf2::BufferCore& tf, const std::string& parent,
                                         const std::string& child, StampNs stamp, std::string& why) {
-  ros::Time time;
-  time.fromNSec(static_cast<std::uint64_t>(stamp));
   try {
-    return tf2::transformToEigen(tf.lookupTransform(parent, child, time));
+    return tf2::transformToEigen(tf.lookupTransform(parent, child, to_ros_time(stamp)));
   } catch (const tf2::TransformException& e) {
     why = "no transform " + parent + " -> " + child + ": " + e.what();
     return std::nullopt;

@@ -10,6 +10,7 @@
 #include "signature_slam/ros/cloud_msg.hpp"
 #include "signature_slam/ros/markers.hpp"
 #include "signature_slam/ros/ros_params.hpp"
+#include "signature_slam/ros/stamp.hpp"
 
 namespace signature_slam::ros_glue {
 namespace {
@@ -19,12 +20,6 @@ MapStore initial_map(const RosConfig& config) {
   MapStore map = MapStore::load(config.map_path);
   ROS_INFO("loaded %zu landmarks from %s", map.size(), config.map_path.c_str());
   return map;
-}
-
-ros::Time to_ros(StampNs stamp) {
-  ros::Time t;
-  t.fromNSec(static_cast<std::uint64_t>(stamp));
-  return t;
 }
 
 }  // namespace
@@ -157,7 +152,7 @@ void SlamNode::work() {
 }
 
 bool SlamNode::wait_for_transforms(const RawCloud& cloud) {
-  const ros::Time stamp = to_ros(cloud.stamp_ns);
+  const ros::Time stamp = to_ros_time(cloud.stamp_ns);
   const ros::Duration timeout(ros_config_.tf_timeout);
   std::string why;
   const bool extrinsics =
@@ -170,7 +165,7 @@ bool SlamNode::wait_for_transforms(const RawCloud& cloud) {
 
 void SlamNode::publish(const FrameReport& report) {
   const Pipeline& pipeline = *driver_.pipeline();
-  const ros::Time stamp = to_ros(report.stamp_ns);
+  const ros::Time stamp = to_ros_time(report.stamp_ns);
   geometry_msgs::TransformStamped map_odom = tf2::eigenToTransform(pipeline.T_map_odom());
   map_odom.header.stamp = stamp;
   map_odom.header.frame_id = ros_config_.map_frame;
