@@ -15,9 +15,9 @@
 #include <optional>
 
 #include "cli.hpp"
+#include "config_file.hpp"
 #include "json.hpp"
 #include "signature_slam/common/stopwatch.hpp"
-#include "signature_slam/common/yaml_params.hpp"
 #include "signature_slam/eval/association_evaluation.hpp"
 #include "signature_slam/ros/cloud_msg.hpp"
 #include "signature_slam/ros/rgbd_sync.hpp"
@@ -63,28 +63,24 @@ void add_options(CLI::App& app, Options& o) {
 }
 
 struct Settings {
-  PipelineConfig pipeline;
-  RosConfig ros;
+  Validated<PipelineConfig> pipeline;
+  Validated<RosConfig> ros;
 };
 
 Settings read_settings(const Options& o) {
-  Settings settings;
-  if (!o.config.empty()) {
-    const YamlParamSource source = YamlParamSource::from_file(o.config);
-    ros_glue::require_known_sections(source.sections(), "", o.config);
-    settings.pipeline = load_pipeline_config(source);
-    load_config(source, settings.ros);
-  }
-  if (!o.input.empty()) settings.ros.input = o.input;
+  const YamlParamSource source = cli::config_source(o.config);
+  ros_glue::require_known_sections(source.sections(), "", o.config);
+  RosConfig ros;
+  fill_config(source, ros);
+  if (!o.input.empty()) ros.input = o.input;
   const auto topic = [&](const std::string& key, std::string& value) {
     if (o.given.at(key)->count() > 0) value = o.topics.at(key);
   };
-  topic("cloud_topic", settings.ros.cloud_topic);
-  topic("depth_topic", settings.ros.depth_topic);
-  topic("colour_topic", settings.ros.colour_topic);
-  topic("info_topic", settings.ros.info_topic);
-  settings.ros.validate();
-  return settings;
+  topic("cloud_topic", ros.cloud_topic);
+  topic("depth_topic", ros.depth_topic);
+  topic("colour_topic", ros.colour_topic);
+  topic("info_topic", ros.info_topic);
+  return Settings{load_pipeline_config(source), ros};
 }
 
 std::string topics_of(const rosbag::Bag& bag) {
@@ -296,10 +292,11 @@ int run(const Options& options) {
     throw std::runtime_error(options.bag + " has no messages on " + *topic +
                              "; its topics: " + topics_of(bag));
   }
-  ros_glue::SlamDriver driver(settings.pipeline, {settings.ros.map_frame, settings.ros.odom_frame,
-                                                  settings.ros.base_frame});
+  ros_glue::SlamDriver driver(settings.pipeline, {settings.ros->map_frame,
+                                                  settings.ros->odom_frame,
+                                                  settings.ros->base_frame});
   BagRun bag_run(bag, driver);
-  if (settings.ros.input == "images") {
+  if (settings.ros->input == "images") {
     run_images(bag, settings.ros, bag_run);
   } else {
     run_clouds(bag, settings.ros, bag_run);

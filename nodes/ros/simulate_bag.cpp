@@ -2,8 +2,8 @@
 #include <cstdio>
 
 #include "cli.hpp"
+#include "config_file.hpp"
 #include "json.hpp"
-#include "signature_slam/common/yaml_params.hpp"
 #include "signature_slam/io/trajectory_io.hpp"
 #include "signature_slam/ros/bag_writer.hpp"
 #include "signature_slam/sim/simulator.hpp"
@@ -48,8 +48,8 @@ void add_options(CLI::App& app, Options& o) {
 }
 
 int run(const Options& o) {
-  SimulatorConfig config;
-  if (!o.config.empty()) load_config(YamlParamSource::from_file(o.config), config);
+  const Validated<SimulatorConfig> config =
+      load_config<SimulatorConfig>(cli::config_source(o.config));
   const std::string truth_path = !o.groundtruth.empty()
                                      ? o.groundtruth
                                      : o.out.substr(0, o.out.rfind(".bag")) + ".groundtruth.txt";

@@ -1,11 +1,11 @@
-// cluster_cloud: features + one sampler step on one PCD (issue 4's quality tool).
+// cluster_cloud: features + one sampler step on one PCD (the clustering-quality tool).
 #include <cstdio>
 #include <string>
 
 #include "cli.hpp"
+#include "config_file.hpp"
 #include "json.hpp"
 #include "signature_slam/common/stopwatch.hpp"
-#include "signature_slam/common/yaml_params.hpp"
 #include "signature_slam/display/colour_display.hpp"
 #include "signature_slam/eval/scene_evaluation.hpp"
 #include "signature_slam/io/pcd_io.hpp"
@@ -50,15 +50,17 @@ cli::Json log_posteriors(const FeatureResult& features, const FrameResult& clust
 }
 
 int run(const Options& o) {
-  PipelineConfig config;
-  if (!o.config.empty()) config = load_pipeline_config(YamlParamSource::from_file(o.config));
+  const Validated<PipelineConfig> config = load_pipeline_config(cli::config_source(o.config));
   const RawCloud cloud = load_pcd(o.pcd);
   if (o.evaluate && cloud.labels.empty()) {
     throw std::invalid_argument(o.pcd + " has no label field to --evaluate against");
   }
-  const FeatureExtractor extractor(config.features);
-  SmcSampler sampler(config.sampler);
-  Rng rng(static_cast<Rng::result_type>(config.pipeline.seed));
+  if (o.colour_within_objects && !o.evaluate) {
+    throw std::invalid_argument("--colour-within-objects needs --evaluate");
+  }
+  const FeatureExtractor extractor(config.section(&PipelineConfig::features));
+  SmcSampler sampler(config.section(&PipelineConfig::sampler));
+  Rng rng(static_cast<Rng::result_type>(config->pipeline.seed));
   const Stopwatch total;
   FeatureResult features = extractor.extract(cloud, Eigen::Isometry3d::Identity());
   const std::vector<std::int64_t> objects =
@@ -74,15 +76,15 @@ int run(const Options& o) {
   out["clusters"] = clustering.clusters.size();
   out["points"] = features.obs.size();
   if (o.evaluate) {
-    const SceneScores s = evaluate_scene(cloud, features, clustering.clusters, config.features.leaf,
-                                         mosd_object_label, is_object);
+    const SceneScores s = evaluate_scene(cloud, features, clustering.clusters,
+                                         config->features.leaf, mosd_object_label, is_object);
     out["ari"] = s.scores.ari;
     out["homogeneity"] = s.scores.homogeneity;
     out["completeness"] = s.scores.completeness;
     out["objects"] = s.objects;
     out["evaluated_voxels"] = s.voxels;
     out["clusters_on_objects"] = s.clusters;
-    out["log_posterior"] = log_posteriors(features, clustering, objects, config.sampler);
+    out["log_posterior"] = log_posteriors(features, clustering, objects, config->sampler);
   }
   if (!o.out.empty()) {
     features.rgb = cluster_rgb(features.obs.size(), clustering.clusters, 60);

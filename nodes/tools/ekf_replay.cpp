@@ -13,7 +13,7 @@
 #include <string>
 
 #include "cli.hpp"
-#include "signature_slam/common/yaml_params.hpp"
+#include "config_file.hpp"
 #include "signature_slam/ekf/ekf.hpp"
 
 namespace {
@@ -84,9 +84,8 @@ void apply_line(EkfSlam& ekf, const std::string& kind, StampNs stamp, std::istre
 }
 
 int run(const Options& o) {
-  signature_slam::EkfConfig cfg;
-  if (!o.config.empty())
-    signature_slam::load_config(signature_slam::YamlParamSource::from_file(o.config), cfg);
+  const auto cfg = signature_slam::load_config<signature_slam::EkfConfig>(
+      signature_slam::cli::config_source(o.config));
   Eigen::Isometry3d T_bc = Eigen::Isometry3d::Identity();
   if (!o.T_base_camera.empty()) {
     std::istringstream words(o.T_base_camera);

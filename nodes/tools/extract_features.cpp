@@ -1,12 +1,12 @@
-// extract_features: the feature stage (issue 3) on one PCD file. Prints the counts and stage
+// extract_features: the feature stage on one PCD file. Prints the counts and stage
 // times as one line of JSON (the last line), and optionally writes the output points with their
 // features as a PCD.
 #include <cstdio>
 #include <string>
 
 #include "cli.hpp"
+#include "config_file.hpp"
 #include "json.hpp"
-#include "signature_slam/common/yaml_params.hpp"
 #include "signature_slam/features/features.hpp"
 #include "signature_slam/io/pcd_io.hpp"
 
@@ -54,11 +54,9 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_path, "YAML file with a 'features' section");
   app.add_option("--out", out, "binary PCD of the output points and their features");
   return signature_slam::cli::run_tool(app, argc, argv, [&]() {
-    signature_slam::FeaturesConfig config;
-    if (!config_path.empty()) {
-      signature_slam::load_config(signature_slam::YamlParamSource::from_file(config_path), config);
-    }
-    const signature_slam::FeatureExtractor extractor(config);
+    const signature_slam::FeatureExtractor extractor(
+        signature_slam::load_config<signature_slam::FeaturesConfig>(
+            signature_slam::cli::config_source(config_path)));
     const signature_slam::RawCloud cloud = signature_slam::load_pcd(pcd);
     const signature_slam::FeatureResult result =
         extractor.extract(cloud, Eigen::Isometry3d::Identity());

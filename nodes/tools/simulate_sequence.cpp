@@ -1,4 +1,4 @@
-// simulate_sequence: writes a simulated Kinect sequence (issue 7) to a folder: one binary PCD per
+// simulate_sequence: writes a simulated Kinect sequence to a folder: one binary PCD per
 // frame (x y z rgb label, camera frame), groundtruth.txt (T_map_base) and odometry.txt
 // (T_odom_base) in TUM format, and objects.txt (the scene's objects, for association scoring).
 #include <cstdio>
@@ -7,7 +7,8 @@
 #include <string>
 
 #include "cli.hpp"
-#include "signature_slam/common/yaml_params.hpp"
+#include "config_file.hpp"
+#include "signature_slam/io/pcd_io.hpp"
 #include "signature_slam/io/trajectory_io.hpp"
 #include "signature_slam/sim/simulator.hpp"
 
@@ -39,8 +40,7 @@ void write_objects(const std::string& path, const signature_slam::Scene& scene) 
 int run(const Options& o) {
   using namespace signature_slam;
   const std::string& out_dir = o.out;
-  SimulatorConfig cfg;
-  if (!o.config.empty()) load_config(YamlParamSource::from_file(o.config), cfg);
+  const Validated<SimulatorConfig> cfg = load_config<SimulatorConfig>(cli::config_source(o.config));
   Rng rng(static_cast<Rng::result_type>(o.seed));
   Simulator sim(cfg, rng);
   const auto limit = o.frames >= 0 ? static_cast<unsigned long long>(o.frames)
@@ -52,7 +52,7 @@ int run(const Options& o) {
   while (truth.size() < limit && sim.next(frame)) {
     char name[32];
     std::snprintf(name, sizeof name, "/frame_%06zu.pcd", frame.index);
-    write_pcd(out_dir + name, frame.cloud);
+    save_pcd(out_dir + name, frame.cloud);
     truth.push_back({frame.stamp_ns, frame.T_map_base});
     odom.push_back({frame.stamp_ns, frame.T_odom_base});
   }

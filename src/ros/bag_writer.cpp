@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "signature_slam/ros/cloud_msg.hpp"
+#include "signature_slam/ros/stamp.hpp"
 
 namespace signature_slam::ros_glue {
 namespace {
@@ -56,7 +57,7 @@ void BagWriter::write_images(const ImageTopics& topics, const RawCloud& cloud,
   }
   std_msgs::Header header;
   header.frame_id = cloud.frame_id;
-  header.stamp.fromNSec(static_cast<std::uint64_t>(cloud.stamp_ns));
+  header.stamp = to_ros_time(cloud.stamp_ns);
   sensor_msgs::Image depth = image_of(header, cloud, sensor_msgs::image_encodings::TYPE_32FC1, 4);
   for (std::size_t i = 0; i < cloud.size(); ++i)
     std::memcpy(&depth.data[4 * i], &cloud.xyz[3 * i + 2], sizeof(float));
@@ -84,7 +85,7 @@ void BagWriter::write_transform(const std::string& parent, const std::string& ch
   geometry_msgs::TransformStamped transform = tf2::eigenToTransform(T_parent_child);
   transform.header.frame_id = parent;
   transform.child_frame_id = child;
-  transform.header.stamp.fromNSec(static_cast<std::uint64_t>(stamp));
+  transform.header.stamp = to_ros_time(stamp);
   tf2_msgs::TFMessage msg;
   msg.transforms.push_back(transform);
   bag_.write(is_static ? "/tf_static" : "/tf", transform.header.stamp, msg);

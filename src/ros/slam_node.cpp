@@ -11,17 +11,12 @@
 #include "signature_slam/ros/cloud_msg.hpp"
 #include "signature_slam/ros/markers.hpp"
 #include "signature_slam/ros/ros_params.hpp"
+#include "signature_slam/ros/stamp.hpp"
 
 namespace signature_slam::ros_glue {
 namespace {
 
 constexpr double kWarnPeriodS = 5.0;  // s, throttle of the repeated warnings
-
-ros::Time to_ros(StampNs stamp) {
-  ros::Time t;
-  t.fromNSec(static_cast<std::uint64_t>(stamp));
-  return t;
-}
 
 std::string join(const std::vector<std::string>& words) {
   std::string out;
@@ -256,7 +251,7 @@ void SlamNode::process(const Pending& frame) {
 // Waits up to ~ros/tf_timeout (wall clock) for the frame's transforms, polling so that a
 // shutdown is not held up; a missing transform is counted and warned with tf's reason.
 bool SlamNode::wait_for_transforms(const RawCloud& cloud) {
-  const ros::Time stamp = to_ros(cloud.stamp_ns);
+  const ros::Time stamp = to_ros_time(cloud.stamp_ns);
   const auto deadline =
       std::chrono::steady_clock::now() + std::chrono::duration<double>(ros_config_.tf_timeout);
   std::string why;
@@ -265,7 +260,7 @@ bool SlamNode::wait_for_transforms(const RawCloud& cloud) {
     const bool extrinsics = !cloud.frame_id.empty() &&
                             tf_.canTransform(ros_config_.base_frame, cloud.frame_id, stamp, &why);
     const bool odometry =
-        !pipeline_config_.pipeline.use_odometry ||
+        !pipeline_config_->pipeline.use_odometry ||
         tf_.canTransform(ros_config_.odom_frame, ros_config_.base_frame, stamp, &why);
     if (extrinsics && odometry) return true;
     bool stopping = false;
@@ -280,7 +275,7 @@ bool SlamNode::wait_for_transforms(const RawCloud& cloud) {
   status_.tf_failure();
   status_.skipped();
   std::string needed = ros_config_.base_frame + " -> " + cloud.frame_id;
-  if (pipeline_config_.pipeline.use_odometry)
+  if (pipeline_config_->pipeline.use_odometry)
     needed += " and " + ros_config_.odom_frame + " -> " + ros_config_.base_frame;
   ROS_WARN_THROTTLE(kWarnPeriodS,
                     "slam_node: frame at %.6f s skipped: no transform %s within %g s: %s",
@@ -290,7 +285,7 @@ bool SlamNode::wait_for_transforms(const RawCloud& cloud) {
 
 void SlamNode::publish(const FrameReport& report) {
   const Pipeline& pipeline = *driver_->pipeline();
-  const ros::Time stamp = to_ros(report.stamp_ns);
+  const ros::Time stamp = to_ros_time(report.stamp_ns);
   geometry_msgs::PoseWithCovarianceStamped pose;
   pose.header.stamp = stamp;
   pose.header.frame_id = ros_config_.map_frame;

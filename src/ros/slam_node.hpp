@@ -88,7 +88,7 @@ class SlamNode {
 
   ros::NodeHandle nh_, pnh_;
   RosConfig ros_config_;
-  PipelineConfig pipeline_config_;
+  Validated<PipelineConfig> pipeline_config_;
   NodeStatus status_;
   MapKeeper keeper_;
   tf2_ros::Buffer tf_;

@@ -32,50 +32,29 @@ struct RosConfig {
   int diagnostics_window = 30;    // frames, per-stage median times over the latest this many
   int path_max_poses = 10000;     // poses, the ~path message keeps the latest this many
 
-  void validate() const {
-    require(input == "cloud" || input == "images", "ros/input",
-            "must be \"cloud\" or \"images\", got \"" + input + "\"");
-    require(!cloud_topic.empty(), "ros/cloud_topic", "must not be empty");
-    require(!map_frame.empty() && !odom_frame.empty() && !base_frame.empty(), "ros/*_frame",
-            "frame names must not be empty");
-    require(mode == "mapping" || mode == "localization", "ros/mode",
-            "must be \"mapping\" or \"localization\", got \"" + mode + "\"");
-    // tf keeps 10 s of transforms: a longer wait could never find an older one.
-    require(tf_timeout >= 0.0 && tf_timeout <= 10.0, "ros/tf_timeout", "must be in [0, 10] s");
-    require(tf_rate > 0.0 && tf_rate <= 1000.0, "ros/tf_rate", "must be in (0, 1000] Hz");
-    require(tf_tolerance >= 0.0 && tf_tolerance <= 10.0, "ros/tf_tolerance",
-            "must be in [0, 10] s");
-    require(sync_queue >= 1, "ros/sync_queue", "must be >= 1");
-    require(sync_slop >= 0.0 && sync_slop <= 10.0, "ros/sync_slop", "must be in [0, 10] s");
-    require(input_timeout > 0.0 && input_timeout <= 3600.0, "ros/input_timeout",
-            "must be in (0, 3600] s");
-    require(autosave_period >= 0.0 && autosave_period <= 1e6, "ros/autosave_period",
-            "must be 0 (off) or in (0, 1e6] s");
-    require(diagnostics_window >= 1, "ros/diagnostics_window", "must be >= 1");
-    require(path_max_poses >= 1, "ros/path_max_poses", "must be >= 1");
-  }
   template <class V>
   void visit(V&& v) {
-    v("input", input);
-    v("cloud_topic", cloud_topic);
+    v("input", input, one_of({"cloud", "images"}));
+    v("cloud_topic", cloud_topic, non_empty());
     v("depth_topic", depth_topic);
     v("colour_topic", colour_topic);
     v("info_topic", info_topic);
-    v("map_frame", map_frame);
-    v("odom_frame", odom_frame);
-    v("base_frame", base_frame);
+    v("map_frame", map_frame, non_empty());
+    v("odom_frame", odom_frame, non_empty());
+    v("base_frame", base_frame, non_empty());
     v("map_path", map_path);
-    v("mode", mode);
-    v("tf_timeout", tf_timeout);
-    v("tf_rate", tf_rate);
-    v("tf_tolerance", tf_tolerance);
-    v("sync_queue", sync_queue);
-    v("sync_slop", sync_slop);
-    v("input_timeout", input_timeout);
-    v("autosave_period", autosave_period);
+    v("mode", mode, one_of({"mapping", "localization"}));
+    // tf keeps 10 s of transforms: a longer wait could never find an older one.
+    v("tf_timeout", tf_timeout, between(0.0, 10.0));
+    v("tf_rate", tf_rate, positive() && at_most(1000.0));
+    v("tf_tolerance", tf_tolerance, between(0.0, 10.0));
+    v("sync_queue", sync_queue, at_least(1));
+    v("sync_slop", sync_slop, between(0.0, 10.0));
+    v("input_timeout", input_timeout, positive() && at_most(3600.0));
+    v("autosave_period", autosave_period, between(0.0, 1e6));
     v("save_after_reset", save_after_reset);
-    v("diagnostics_window", diagnostics_window);
-    v("path_max_poses", path_max_poses);
+    v("diagnostics_window", diagnostics_window, at_least(1));
+    v("path_max_poses", path_max_poses, at_least(1));
   }
 };
 

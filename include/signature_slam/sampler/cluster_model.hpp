@@ -8,27 +8,47 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <string>
 #include <vector>
 
+#include "signature_slam/common/config.hpp"
 #include "signature_slam/common/types.hpp"
 
 namespace signature_slam {
 
-/// Hyper-parameters of G0 (MODEL.md section 2). d = 3.
+/// Hyper-parameters of G0 (MODEL.md section 2), d = 3. The defaults are for Kinect clouds in
+/// metres at a 3 cm voxel: objects are about 5-30 cm across, scenes about 1-3 m deep, colour
+/// signatures of ~10 counts over ~10 bins, angle signatures about 0..2. Their keys are in the
+/// sampler's section.
 struct ClusterPrior {
-  Eigen::Vector3d mu0 = Eigen::Vector3d::Zero();       // m, prior mean of mu
-  double kappa0 = 1.0;                                 // points, strength of mu0
-  double nu0 = 5.0;                                    // points, > d + 1
-  Eigen::Matrix3d psi0 = Eigen::Matrix3d::Identity();  // m^2, NIW scale (positive definite)
-  double q0 = 1.0;                                     // counts, symmetric Dirichlet per bin
-  double a0 = 1.0;                                     // Gamma shape of lambda
-  double b0 = 1.0;                                     // angle units, Gamma rate of lambda
-};
+  // m, mu0: prior mean of cluster centres, the map-frame origin; with kappa0 this small it only
+  // centres the (very broad) new-cluster predictive.
+  Eigen::Vector3d mu0 = Eigen::Vector3d::Zero();
+  // points, kappa0: strength of mu0; makes the new-cluster position predictive about 0.45 m wide
+  // (std ~ sqrt(Psi0 / ((nu0 - 2) kappa0))), spread over a table-top scene.
+  double kappa0 = 0.002;
+  // points, nu0 > d + 1: pseudo-points that hold a cluster near the prior shape until it has
+  // about as many points of its own.
+  double nu0 = 50.0;
+  // m^2, Psi0: NIW scale; prior mean of Sigma Psi0 / (nu0 - 4) = (2 cm)^2 I, an object part at a
+  // 3 cm voxel.
+  Eigen::Matrix3d psi0 = Eigen::Matrix3d::Identity() * 0.0184;
+  // counts, q0: symmetric Dirichlet per colour bin; smaller values cut printed objects along
+  // their prints, larger ones merge touching objects (BENCHMARKS.md, clustering).
+  double q0 = 4.0;
+  double a0 = 2.0;  // a0: shape of the Gamma prior of lambda
+  double b0 = 1.0;  // angle units, b0: rate of that prior; prior mean lambda = 2 (mean angle 0.5)
 
-/// Throws ConfigError naming "<section>/<field>" when a hyper-parameter is out of range:
-/// kappa0, q0, a0, b0 <= 0, nu0 <= d + 1, psi0 not symmetric positive definite, non-finite mu0.
-void validate_prior(const ClusterPrior& prior, const std::string& section);
+  template <class V>
+  void visit(V&& v) {
+    v("prior_mean", mu0, renamed_from("mu0"));
+    v("prior_mean_strength", kappa0, positive(), renamed_from("kappa0"));
+    v("prior_cov_dof", nu0, greater_than(4.0), renamed_from("nu0"));  // > d + 1
+    v("prior_cov_scale", psi0, positive_definite(), renamed_from("Psi0"));
+    v("prior_colour_counts", q0, positive(), renamed_from("q0"));
+    v("prior_angle_shape", a0, positive(), renamed_from("a0"));
+    v("prior_angle_rate", b0, positive(), renamed_from("b0"));
+  }
+};
 
 /// One point's colour signature as its non-zero bins (bin, count).
 struct SparseColour {
