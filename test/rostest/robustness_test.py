@@ -173,7 +173,7 @@ class RobustnessTest(unittest.TestCase):
     def test_a_tf_timeout_beyond_the_tf_buffer_is_refused(self):
         out = run("slam_node", "__name:=long_wait", "_ros/tf_timeout:=1e10", timeout=60)
         self.assertEqual(out.returncode, 1)
-        self.assertIn("ros/tf_timeout: must be in [0, 10] s", out.stdout + out.stderr)
+        self.assertIn("ros/tf_timeout: expected in [0, 10], got 10000000000", out.stdout + out.stderr)
 
 
 if __name__ == "__main__":
