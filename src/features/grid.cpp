@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "features/sort.hpp"
@@ -29,6 +30,12 @@ PointGrid::PointGrid(const PointsF& points, float cell)
     }
   }
   for (int d = 0; d < 3; ++d) dims_[d] = hi[d] - min_[d] + 1;
+  if (static_cast<double>(dims_[0]) * static_cast<double>(dims_[1]) *
+          static_cast<double>(dims_[2]) >
+      4.0e18) {
+    throw std::invalid_argument("features: the points span more than 4e18 grid cells of " +
+                                std::to_string(cell) + " m");
+  }
   std::vector<std::uint64_t> keys(n);
   for (std::uint32_t p = 0; p < n; ++p) keys[p] = key(cell_of(p));
   order_ = detail::sort_by_key(keys);

@@ -11,8 +11,13 @@
 
 namespace signature_slam::features::detail {
 
-/// std::floor for |x| < 2^62 without a libm call (floorf is not inlined without SSE4.1).
+/// Beyond this (in cells) floor_to_int saturates; a grid that wide fails its own size check.
+constexpr float kMaxCell = 1.0e18f;
+
+/// std::floor without a libm call (floorf is not inlined without SSE4.1), saturated to
+/// [-kMaxCell, kMaxCell] (NaN to kMaxCell) so that the conversion to int64 is always defined.
 inline std::int64_t floor_to_int(float x) {
+  x = std::max(-kMaxCell, std::min(kMaxCell, x));
   const auto i = static_cast<std::int64_t>(x);
   return i - (static_cast<float>(i) > x ? 1 : 0);
 }

@@ -108,8 +108,14 @@ VoxelGrid voxel_downsample(const RawCloud& cloud, const std::vector<std::uint32_
                        static_cast<double>(hi[1] - lo[1] + 1) *
                        static_cast<double>(hi[2] - lo[2] + 1);
   if (cells > 4.0e18) {
-    throw std::invalid_argument("features: leaf " + std::to_string(leaf) +
-                                " m is too small for the cloud's extent (voxel index overflow)");
+    double largest = 0.0;  // m, the largest coordinate (as voxel index times leaf)
+    for (int d = 0; d < 3; ++d) {
+      largest = std::max({largest, std::abs(static_cast<double>(lo[d]) * leaf),
+                          std::abs(static_cast<double>(hi[d]) * leaf)});
+    }
+    throw std::invalid_argument("features: the cloud spans more than 4e18 voxels of leaf " +
+                                std::to_string(leaf) + " m (a coordinate reaches " +
+                                std::to_string(largest) + " m)");
   }
   const auto nx = static_cast<std::uint64_t>(hi[0] - lo[0] + 1);
   const auto nxy = nx * static_cast<std::uint64_t>(hi[1] - lo[1] + 1);

@@ -104,6 +104,24 @@ TEST(FeaturesBadInput, MalformedCloudThrows) {
   EXPECT_NE(message(cloud, T).find("T_map_sensor"), std::string::npos);
 }
 
+// A finite coordinate far beyond any sensor (x = 1e20 m, up to the largest float) in range of the
+// depth crop: the voxel index would not fit in 64 bits. Refused with a message, with no undefined
+// float-to-integer conversion on the way (UBSan checks that in CI).
+TEST(FeaturesBadInput, HugeFiniteCoordinatesAreRefused) {
+  for (const float huge : {1e20f, -1e30f, std::numeric_limits<float>::max()}) {
+    RawCloud cloud;
+    add_patch(cloud, {-0.2, -0.2, 1.0}, {0.4, 0.0, 0.0}, {0.0, 0.4, 0.0}, 0.01, {90, 90, 90});
+    cloud.xyz[3] = huge;
+    try {
+      FeatureExtractor(small_config()).extract(cloud, Eigen::Isometry3d::Identity());
+      ADD_FAILURE() << huge << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("spans more than 4e18 voxels"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(FeaturesConfig, ValidationNamesTheField) {
   const auto message = [](FeaturesConfig c) {
     try {
