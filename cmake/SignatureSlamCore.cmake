@@ -1,7 +1,7 @@
 # The ROS-free libraries, one folder per module in src/ and include/signature_slam/:
 #  - signature_slam_core: what a user links to do SLAM (common, io, features, sampler, matching,
 #    ekf, pipeline, display). Public headers need only Eigen; PCL, SQLite, yaml-cpp, libpng stay
-#    private (PCL headers only in features/filters.cpp and io/pcd_io.cpp).
+#    private (PCL headers only in features/filters.cpp).
 #  - signature_slam_sim: the simulated Kinect sequences (sim).
 #  - signature_slam_eval: metrics, association scoring, scene evaluation and the PCL reference
 #    chain of the tests (eval).
@@ -24,6 +24,8 @@ set(SIGNATURE_SLAM_CORE_SOURCES
   src/features/voxel.cpp
   src/io/depth_image.cpp
   src/io/image_io.cpp
+  src/io/lzf.cpp
+  src/io/pcd_header.cpp
   src/io/pcd_io.cpp
   src/io/rgbd_sequence.cpp
   src/io/trajectory_io.cpp

@@ -8,7 +8,8 @@ endif()
 add_library(signature_slam_test_common INTERFACE)
 target_include_directories(signature_slam_test_common INTERFACE ${PROJECT_SOURCE_DIR}/test)
 target_compile_definitions(signature_slam_test_common INTERFACE
-  SIGNATURE_SLAM_DEFAULT_DATA_DIR="${SIGNATURE_SLAM_DEFAULT_DATA_DIR}")
+  SIGNATURE_SLAM_DEFAULT_DATA_DIR="${SIGNATURE_SLAM_DEFAULT_DATA_DIR}"
+  SIGNATURE_SLAM_CORPUS_DIR="${SIGNATURE_SLAM_REPO_ROOT}/test/corpus")
 
 # signature_slam_unit_test(<module>/test_<name> [libraries...])
 function(signature_slam_unit_test path)
@@ -28,6 +29,7 @@ function(signature_slam_unit_test path)
 endfunction()
 
 signature_slam_unit_test(common/test_config)
+signature_slam_unit_test(common/test_yaml_corpus)
 signature_slam_unit_test(display/test_colour_display)
 signature_slam_unit_test(display/test_ellipsoid)
 signature_slam_unit_test(ekf/test_ekf_eviction)
@@ -46,12 +48,18 @@ signature_slam_unit_test(features/test_features_pcl signature_slam_eval)
 signature_slam_unit_test(features/test_features_planes)
 signature_slam_unit_test(io/test_depth_image)
 signature_slam_unit_test(io/test_image_io)
+signature_slam_unit_test(io/test_pcd_corpus)
 signature_slam_unit_test(io/test_pcd_io)
+signature_slam_unit_test(io/test_pcd_io_pcl ${PCL_LIBRARIES})  # against PCL's own reader
+target_include_directories(test_pcd_io_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(test_pcd_io_pcl PRIVATE ${PCL_DEFINITIONS})
 signature_slam_unit_test(io/test_rgbd_sequence)
 signature_slam_unit_test(io/test_trajectory_io)
+signature_slam_unit_test(io/test_tum_corpus)
 signature_slam_unit_test(matching/test_decision)
 signature_slam_unit_test(matching/test_decision_real)
 signature_slam_unit_test(matching/test_divergence)
+signature_slam_unit_test(matching/test_map_corpus)
 signature_slam_unit_test(matching/test_map_store)
 signature_slam_unit_test(pipeline/test_pipeline signature_slam_sim)
 signature_slam_unit_test(pipeline/test_run_statistics)
@@ -61,6 +69,17 @@ signature_slam_unit_test(sampler/test_sampler signature_slam_eval)
 signature_slam_unit_test(sampler/test_split_merge)
 signature_slam_unit_test(sim/test_simulator signature_slam_sim)
 signature_slam_unit_test(sim/test_simulator_sequence signature_slam_sim)
+
+# The tools on the hostile-input corpus (test/corpus/run_tools.py): exit 0 or a named error,
+# never a crash.
+function(signature_slam_corpus_test tool)
+  add_test(NAME corpus_${tool}
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/corpus/run_tools.py
+                   --tool $<TARGET_FILE:${tool}>)
+endfunction()
+foreach(tool cluster_cloud evaluate_trajectory extract_features map_tool)
+  signature_slam_corpus_test(${tool})
+endforeach()
 
 if(SIGNATURE_SLAM_BENCHMARKS)
   find_package(benchmark REQUIRED)
@@ -80,6 +99,11 @@ endif()
 if(NOT SIGNATURE_SLAM_CORE_ONLY)
   # Tests of the ROS glue link the ROS library.
   signature_slam_unit_test(ros/test_cloud_msg signature_slam_ros)
+  signature_slam_unit_test(ros/test_msg_corpus signature_slam_ros)
+  signature_slam_corpus_test(process_bag)
+  # The committed corpus is what test/corpus/generate.py makes (it needs Debian's ROS Python).
+  add_test(NAME corpus_generated
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/corpus/generate.py --check)
 
   # A separate CMake project that links the package as a user would, configured, built and run
   # by the test suite (test/consumer/run_consumer_test.sh).

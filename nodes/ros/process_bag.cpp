@@ -6,6 +6,7 @@
 #include <tf2_msgs/TFMessage.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -63,11 +64,21 @@ std::string topics_of(const rosbag::Bag& bag) {
   return out.empty() ? "none" : out;
 }
 
-// Every transform of the bag, for lookups at any stamp of the recording.
+// Every transform of the bag, for lookups at any stamp of the recording. A bag without any is
+// read on (a cloud whose frame is the base frame, without odometry, needs none), with a warning.
 std::unique_ptr<tf2::BufferCore> read_tf(const rosbag::Bag& bag) {
   rosbag::View view(bag, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static"}));
-  const ros::Duration length = view.getEndTime() - view.getBeginTime();
-  auto buffer = std::make_unique<tf2::BufferCore>(length + ros::Duration(10.0));
+  if (view.size() == 0) {
+    std::fprintf(stderr,
+                 "process_bag: warning: %s has no /tf or /tf_static messages: only clouds in the "
+                 "base frame can be processed, and only without odometry\n",
+                 bag.getFileName().c_str());
+    return std::make_unique<tf2::BufferCore>();
+  }
+  // The cache must span the recording; tf2 holds at most 2^31 - 1 s.
+  const std::uint64_t span_ns = view.getEndTime().toNSec() - view.getBeginTime().toNSec();
+  const double cache_s = std::min(static_cast<double>(span_ns) * 1e-9 + 10.0, 2147483647.0);
+  auto buffer = std::make_unique<tf2::BufferCore>(ros::Duration(cache_s));
   for (const rosbag::MessageInstance& m : view) {
     const auto msg = m.instantiate<tf2_msgs::TFMessage>();
     if (!msg) continue;

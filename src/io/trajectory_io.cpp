@@ -11,6 +11,7 @@ namespace signature_slam {
 namespace {
 
 constexpr StampNs kNsPerS = 1000000000;
+constexpr double kMaxCoordinate = 1e9;  // m, the largest |x|, |y|, |z| read
 
 [[noreturn]] void fail(const std::string& origin, std::size_t line, const std::string& what) {
   throw TrajectoryFormatError(origin + ":" + std::to_string(line) + ": " + what);
@@ -22,20 +23,32 @@ bool all_digits(const std::string& s) {
   return true;
 }
 
-// Decimal seconds "[-]S[.F]" to nanoseconds, exactly; false if malformed or out of range.
-bool parse_stamp(const std::string& token, StampNs& ns) {
+// The largest |stamp| in whole seconds that nanoseconds in int64 hold (2^63 ns is 292 years).
+constexpr StampNs kMaxWholeSeconds = 9223372035;
+
+// Decimal seconds "[-]S[.F]" to nanoseconds, exactly; throws naming the problem.
+StampNs parse_stamp(const std::string& token, const std::string& origin, std::size_t line) {
   const bool negative = !token.empty() && token[0] == '-';
   const std::string body = negative ? token.substr(1) : token;
   const auto dot = body.find('.');
   const std::string whole = body.substr(0, dot);
   std::string frac = dot == std::string::npos ? "" : body.substr(dot + 1);
-  if (whole.empty() || whole.size() > 10 || !all_digits(whole) || !all_digits(frac)) return false;
+  const std::string quoted = "time stamp '" + token.substr(0, 40) + "'";
+  if (whole.empty() || !all_digits(whole) || !all_digits(frac))
+    fail(origin, line, quoted + " is not decimal seconds ([-]S[.F])");
+  const auto digits = whole.find_first_not_of('0');
+  if (digits != std::string::npos &&
+      (whole.size() - digits > 10 || std::stoll(whole.substr(digits)) > kMaxWholeSeconds)) {
+    fail(origin, line,
+         quoted + " is out of range (more than " + std::to_string(kMaxWholeSeconds) +
+             " s; nanoseconds? TUM stamps are seconds)");
+  }
   while (frac.size() > 9 && frac.back() == '0') frac.pop_back();
-  if (frac.size() > 9) return false;
+  if (frac.size() > 9) fail(origin, line, quoted + " is finer than 1 ns");
   frac.resize(9, '0');
-  ns = std::stoll(whole) * kNsPerS + std::stoll(frac);
-  if (negative) ns = -ns;
-  return true;
+  const StampNs ns = (digits == std::string::npos ? 0 : std::stoll(whole.substr(digits))) * kNsPerS +
+                     std::stoll(frac);
+  return negative ? -ns : ns;
 }
 
 bool parse_number(const std::string& token, double& value) {
@@ -52,8 +65,7 @@ StampedPose parse_line(const std::string& text, const std::string& origin, std::
     fail(origin, line,
          "expected 8 fields 't x y z qx qy qz qw', got " + std::to_string(tokens.size()));
   StampedPose out;
-  if (!parse_stamp(tokens[0], out.stamp_ns))
-    fail(origin, line, "time stamp '" + tokens[0] + "' is not decimal seconds (at most 1 ns)");
+  out.stamp_ns = parse_stamp(tokens[0], origin, line);
   double v[7];
   for (int i = 0; i < 7; ++i) {
     if (!parse_number(tokens[static_cast<std::size_t>(i) + 1], v[i]))
@@ -62,6 +74,12 @@ StampedPose parse_line(const std::string& text, const std::string& origin, std::
                "' is not a number");
     if (!std::isfinite(v[i]))
       fail(origin, line, "field " + std::to_string(i + 2) + " is not finite");
+    if (i < 3 && std::abs(v[i]) > kMaxCoordinate) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%g", v[i]);
+      fail(origin, line,
+           "field " + std::to_string(i + 2) + " (" + value + ") is beyond 1e+09 m: not a position");
+    }
   }
   Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
   const double norm = q.norm();

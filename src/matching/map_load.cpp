@@ -3,6 +3,9 @@
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "matching/map_sqlite.hpp"
 
@@ -51,6 +54,43 @@ std::string single_text(sqlite3* db, const char* sql) {
   return text == nullptr ? "" : reinterpret_cast<const char*>(text);
 }
 
+std::string joined(const std::vector<std::string>& words) {
+  std::string out;
+  for (const std::string& w : words) out += (out.empty() ? "" : ", ") + w;
+  return out;
+}
+
+// The tables of the schema (map_store.hpp) and their columns, before anything reads them.
+void check_schema(const std::string& path, sqlite3* db) {
+  const std::pair<const char*, std::vector<std::string>> tables[] = {
+      {"landmark",
+       {"id", "min_x", "max_x", "min_y", "max_y", "min_z", "max_z", "first_seen", "last_seen",
+        "observations", "sig"}},
+      {"meta", {"key", "value"}}};
+  for (const auto& [name, expected] : tables) {
+    Stmt sql = prepare(db, "SELECT lower(sql) FROM sqlite_master WHERE type = 'table' AND name = ?1");
+    check(db, sqlite3_bind_text(sql.get(), 1, name, -1, SQLITE_STATIC), "bind");
+    if (sqlite3_step(sql.get()) != SQLITE_ROW) fail(path, std::string("wrong schema: no table '") + name + "'");
+    const unsigned char* text = sqlite3_column_text(sql.get(), 0);
+    const bool rtree = text != nullptr && std::string(reinterpret_cast<const char*>(text)).find(
+                                               "using rtree(") != std::string::npos;
+    if (std::string(name) == "landmark" && !rtree) {
+      fail(path, "wrong schema: 'landmark' is not an R*Tree table");
+    }
+    Stmt info = prepare(db, "SELECT name FROM pragma_table_info(?1)");
+    check(db, sqlite3_bind_text(info.get(), 1, name, -1, SQLITE_STATIC), "bind");
+    std::vector<std::string> columns;
+    while (sqlite3_step(info.get()) == SQLITE_ROW) {
+      const unsigned char* column = sqlite3_column_text(info.get(), 0);
+      columns.emplace_back(column == nullptr ? "" : reinterpret_cast<const char*>(column));
+    }
+    if (columns != expected) {
+      fail(path, std::string("wrong schema: table '") + name + "' has columns (" +
+                     joined(columns) + "), expected (" + joined(expected) + ")");
+    }
+  }
+}
+
 void check_identity(const std::string& path, sqlite3* db) {
   const std::string integrity = single_text(db, "PRAGMA quick_check");
   if (integrity != "ok") fail(path, "corrupt: " + integrity);
@@ -63,6 +103,7 @@ void check_identity(const std::string& path, sqlite3* db) {
     fail(path, "schema version " + std::to_string(version) + ", this build reads version " +
                    std::to_string(MapStore::kSchemaVersion));
   }
+  check_schema(path, db);
   // quick_check sees the B-trees only; the R*Tree's own structure is checked by its module.
   const std::string tree = single_text(db, "SELECT rtreecheck('landmark')");
   if (tree != "ok") fail(path, "corrupt R*Tree: " + tree);

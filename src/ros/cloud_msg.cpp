@@ -3,6 +3,7 @@
 #include <sensor_msgs/image_encodings.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
 
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -26,20 +27,39 @@ std::string field_list(const sensor_msgs::PointCloud2& msg) {
   return out.empty() ? "none" : out;
 }
 
+// Bytes of one element of a PointField datatype (1 INT8 ... 8 FLOAT64), 0 if unknown.
+std::uint64_t element_bytes(std::uint8_t datatype) {
+  static constexpr std::uint64_t kBytes[9] = {0, 1, 1, 2, 2, 4, 4, 4, 8};
+  return datatype < 9 ? kBytes[datatype] : 0;
+}
+
+// Every size in 64 bits: a field's offset + size within point_step, each row within row_step, and
+// the rows exactly the data. Nothing is allocated before this passes.
 void check_layout(const sensor_msgs::PointCloud2& msg) {
-  if (msg.is_bigendian) throw std::invalid_argument("PointCloud2: big-endian data not supported");
-  const std::size_t row_bytes = std::size_t{msg.width} * msg.point_step;
-  if (msg.row_step < row_bytes || std::size_t{msg.row_step} * msg.height != msg.data.size()) {
-    throw std::invalid_argument("PointCloud2: width x height x point_step (" +
-                                std::to_string(msg.width) + " x " + std::to_string(msg.height) +
-                                " x " + std::to_string(msg.point_step) + ", row_step " +
-                                std::to_string(msg.row_step) + ") disagrees with data size " +
-                                std::to_string(msg.data.size()));
-  }
+  const auto n = [](std::uint64_t v) { return std::to_string(v); };
+  if (msg.is_bigendian) throw std::invalid_argument("PointCloud2: big-endian data is not supported");
   for (const auto& field : msg.fields) {
-    if (field.offset + 4u > msg.point_step) {
-      throw std::invalid_argument("PointCloud2: field " + field.name + " lies outside point_step");
+    const std::uint64_t bytes = element_bytes(field.datatype) * field.count;
+    if (element_bytes(field.datatype) == 0) {
+      throw std::invalid_argument("PointCloud2: field '" + field.name + "' has datatype " +
+                                  n(field.datatype) + " (sensor_msgs/PointField knows 1 to 8)");
     }
+    if (std::uint64_t{field.offset} + bytes > msg.point_step) {
+      throw std::invalid_argument("PointCloud2: field '" + field.name + "' (offset " +
+                                  n(field.offset) + ", " + n(bytes) +
+                                  " bytes) lies outside point_step " + n(msg.point_step));
+    }
+  }
+  if (msg.row_step < std::uint64_t{msg.width} * msg.point_step) {
+    throw std::invalid_argument("PointCloud2: row_step " + n(msg.row_step) +
+                                " is less than width x point_step = " + n(msg.width) + " x " +
+                                n(msg.point_step));
+  }
+  const std::uint64_t data = std::uint64_t{msg.row_step} * msg.height;
+  if (data != msg.data.size()) {
+    throw std::invalid_argument("PointCloud2: row_step x height = " + n(msg.row_step) + " x " +
+                                n(msg.height) + " = " + n(data) + " disagrees with data size " +
+                                n(msg.data.size()));
   }
 }
 
@@ -56,8 +76,10 @@ const PointField* colour_field(const sensor_msgs::PointCloud2& msg) {
   const PointField* field = find_field(msg, "rgb");
   if (field == nullptr) field = find_field(msg, "rgba");
   if (field == nullptr) return nullptr;
-  if (field->datatype != PointField::FLOAT32 && field->datatype != PointField::UINT32) {
-    throw std::invalid_argument("PointCloud2: field " + field->name + " must be FLOAT32 or UINT32");
+  if ((field->datatype != PointField::FLOAT32 && field->datatype != PointField::UINT32) ||
+      field->count != 1) {
+    throw std::invalid_argument("PointCloud2: field '" + field->name +
+                                "' must be FLOAT32 or UINT32, count 1");
   }
   return field;
 }
@@ -81,7 +103,9 @@ RawCloud from_message(const sensor_msgs::PointCloud2& msg) {
                                     float_field(msg, "z").offset};
   const PointField* rgb = colour_field(msg);
   const PointField* label = find_field(msg, "label");
-  if (label != nullptr && label->datatype != PointField::UINT32) label = nullptr;
+  if (label != nullptr && (label->datatype != PointField::UINT32 || label->count != 1)) {
+    label = nullptr;
+  }
   RawCloud cloud;
   cloud.width = msg.width;
   cloud.height = msg.height;
@@ -91,7 +115,7 @@ RawCloud from_message(const sensor_msgs::PointCloud2& msg) {
   cloud.xyz.resize(3 * n);
   if (rgb != nullptr) cloud.rgb.resize(3 * n);
   if (label != nullptr) cloud.labels.resize(n);
-  for (std::uint32_t row = 0; row < msg.height; ++row) {
+  for (std::uint32_t row = 0; n > 0 && row < msg.height; ++row) {
     for (std::uint32_t col = 0; col < msg.width; ++col) {
       const std::size_t i = std::size_t{row} * msg.width + col;
       const std::uint8_t* point =
@@ -111,6 +135,82 @@ RawCloud from_message(const sensor_msgs::PointCloud2& msg) {
   return cloud;
 }
 
+namespace {
+
+// An image's step and data size against its width and height (64-bit arithmetic); returns the
+// bytes of one row's pixels. Pixels of several bytes must be little-endian.
+std::size_t check_image(const sensor_msgs::Image& image, const char* what,
+                        std::uint64_t bytes_per_pixel, bool multi_byte) {
+  const auto n = [](std::uint64_t v) { return std::to_string(v); };
+  const std::string name = what;
+  if (image.is_bigendian && multi_byte) {
+    throw std::invalid_argument(name + ": big-endian data is not supported");
+  }
+  const std::uint64_t row = std::uint64_t{image.width} * bytes_per_pixel;
+  if (image.step < row) {
+    throw std::invalid_argument(name + ": step " + n(image.step) + " is less than width x " +
+                                n(bytes_per_pixel) + " = " + n(row));
+  }
+  const std::uint64_t data = std::uint64_t{image.step} * image.height;
+  if (data != image.data.size()) {
+    throw std::invalid_argument(name + ": step x height = " + n(image.step) + " x " +
+                                n(image.height) + " = " + n(data) + " disagrees with data size " +
+                                n(image.data.size()));
+  }
+  return static_cast<std::size_t>(row);
+}
+
+// The pixels without row padding.
+template <class T>
+std::vector<T> pixels(const sensor_msgs::Image& image, std::size_t row_bytes) {
+  std::vector<T> out(row_bytes / sizeof(T) * image.height);
+  auto* dst = reinterpret_cast<std::uint8_t*>(out.data());
+  for (std::uint32_t r = 0; !out.empty() && r < image.height; ++r) {
+    std::memcpy(dst + r * row_bytes, image.data.data() + std::size_t{r} * image.step, row_bytes);
+  }
+  return out;
+}
+
+PinholeIntrinsics intrinsics(const sensor_msgs::CameraInfo& info,
+                             const sensor_msgs::Image& depth) {
+  const PinholeIntrinsics k{info.K[0], info.K[4], info.K[2], info.K[5]};
+  if (!(k.fx > 0.0) || !(k.fy > 0.0) || !std::isfinite(k.fx) || !std::isfinite(k.fy) ||
+      !std::isfinite(k.cx) || !std::isfinite(k.cy)) {
+    throw std::invalid_argument("camera_info: K must have finite fx, fy > 0 and finite cx, cy "
+                                "(an uncalibrated camera publishes K = 0)");
+  }
+  if ((info.width != 0 || info.height != 0) &&
+      (info.width != depth.width || info.height != depth.height)) {
+    throw std::invalid_argument("camera_info: " + std::to_string(info.width) + " x " +
+                                std::to_string(info.height) + ", the depth image is " +
+                                std::to_string(depth.width) + " x " +
+                                std::to_string(depth.height));
+  }
+  return k;
+}
+
+std::vector<std::uint8_t> colour_pixels(const sensor_msgs::Image& colour,
+                                        const sensor_msgs::Image& depth) {
+  namespace enc = sensor_msgs::image_encodings;
+  const bool bgr = colour.encoding == enc::BGR8;
+  if (colour.encoding != enc::RGB8 && !bgr) {
+    throw std::invalid_argument("colour image: encoding '" + colour.encoding +
+                                "' is not rgb8 or bgr8");
+  }
+  if (colour.width != depth.width || colour.height != depth.height) {
+    throw std::invalid_argument("colour image: " + std::to_string(colour.width) + " x " +
+                                std::to_string(colour.height) + ", the depth image is " +
+                                std::to_string(depth.width) + " x " +
+                                std::to_string(depth.height));
+  }
+  std::vector<std::uint8_t> rgb = pixels<std::uint8_t>(colour, check_image(colour, "colour image", 3, false));
+  if (bgr)
+    for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) std::swap(rgb[i], rgb[i + 2]);
+  return rgb;
+}
+
+}  // namespace
+
 RawCloud from_images(const sensor_msgs::Image& depth, const sensor_msgs::Image* colour,
                      const sensor_msgs::CameraInfo& info) {
   namespace enc = sensor_msgs::image_encodings;
@@ -118,38 +218,22 @@ RawCloud from_images(const sensor_msgs::Image& depth, const sensor_msgs::Image* 
   const bool millimetres = depth.encoding == enc::TYPE_16UC1 || depth.encoding == enc::MONO16;
   if (!metres && !millimetres) {
     throw std::invalid_argument("depth image: encoding '" + depth.encoding +
-                                "' is not 32FC1 (m) or 16UC1 (mm)");
+                                "' is not 32FC1 (m) or 16UC1 / mono16 (mm)");
   }
-  const std::size_t bytes_per_pixel = metres ? 4 : 2;
-  if (depth.is_bigendian || depth.step != depth.width * bytes_per_pixel ||
-      depth.data.size() != std::size_t{depth.step} * depth.height) {
-    throw std::invalid_argument("depth image: step or data size disagrees with width x height");
-  }
-  std::vector<std::uint8_t> rgb;
-  if (colour != nullptr) {
-    const bool bgr = colour->encoding == enc::BGR8;
-    if ((colour->encoding != enc::RGB8 && !bgr) || colour->width != depth.width ||
-        colour->height != depth.height || colour->step != colour->width * 3 ||
-        colour->data.size() != std::size_t{colour->step} * colour->height) {
-      throw std::invalid_argument("colour image: must be rgb8 or bgr8 of the depth image's size");
-    }
-    rgb = colour->data;
-    if (bgr)
-      for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) std::swap(rgb[i], rgb[i + 2]);
-  }
+  const std::size_t row = check_image(depth, "depth image", metres ? 4 : 2, true);
+  const PinholeIntrinsics k = intrinsics(info, depth);
+  const std::vector<std::uint8_t> rgb =
+      colour != nullptr ? colour_pixels(*colour, depth) : std::vector<std::uint8_t>();
   std::vector<float> m;
   std::vector<std::uint16_t> mm;
   DepthImage image{depth.width, depth.height, nullptr, nullptr};
   if (metres) {
-    m.resize(std::size_t{depth.width} * depth.height);
-    std::memcpy(m.data(), depth.data.data(), depth.data.size());
+    m = pixels<float>(depth, row);
     image.metres = m.data();
   } else {
-    mm.resize(std::size_t{depth.width} * depth.height);
-    std::memcpy(mm.data(), depth.data.data(), depth.data.size());
+    mm = pixels<std::uint16_t>(depth, row);
     image.millimetres = mm.data();
   }
-  const PinholeIntrinsics k{info.K[0], info.K[4], info.K[2], info.K[5]};
   RawCloud cloud = back_project(image, rgb.empty() ? nullptr : rgb.data(), k);
   cloud.frame_id = depth.header.frame_id;
   cloud.stamp_ns = static_cast<StampNs>(depth.header.stamp.toNSec());

@@ -3,6 +3,11 @@
 //
 //   features:
 //     leaf_size: 0.03
+//
+// The document is checked when it is loaded, whatever keys a config then reads: sections are maps
+// (or empty), section and parameter names are words given once, and no parameter (nor element of
+// a list) is a number that no field can take: .nan, .inf, or a decimal beyond the range of a
+// double (a field meaning "no limit" takes a large finite number).
 #pragma once
 
 #include <memory>
@@ -15,7 +20,8 @@ namespace signature_slam {
 
 class YamlParamSource final : public ParamSource {
  public:
-  /// Parses a YAML file; throws ConfigError naming the file on a read or syntax error.
+  /// Parses a YAML file; throws ConfigError naming the file on a read or syntax error or a
+  /// document of the wrong shape (above).
   static YamlParamSource from_file(const std::string& path);
   /// Parses YAML text; `origin` names it in error messages.
   static YamlParamSource from_string(const std::string& text, const std::string& origin = "yaml");

@@ -2,6 +2,7 @@
 // No PCL in this header.
 #pragma once
 
+#include <iosfwd>
 #include <string>
 
 #include "signature_slam/common/types.hpp"
@@ -9,11 +10,17 @@
 
 namespace signature_slam {
 
-/// Reads a PCD file (any DATA encoding) with float fields x y z, optional colour `rgb` or `rgba`
-/// (4 bytes, packed b g r a) and optional unsigned `label`; other fields are ignored. Keeps the
-/// organisation (width x height) and NaN points. Throws std::runtime_error naming the file when
-/// it cannot be read or lacks x, y or z.
+/// Reads a PCD file (VERSION 0.5 to 0.7, DATA ascii, binary or binary_compressed) with 4-byte
+/// float fields x y z, an optional 4-byte colour `rgb` or `rgba` (packed 0x00RRGGBB, TYPE F, U
+/// or I) and an optional 4-byte integer `label`; other fields are ignored. Keeps the organisation
+/// (width x height) and NaN points. The header is checked in full before any point is read
+/// (SIZE/TYPE/COUNT per field, WIDTH x HEIGHT = POINTS, a DATA line, the data's length and the
+/// compressed sizes against the file). Throws std::runtime_error "load_pcd: <file>: <problem>"
+/// when the file cannot be read, is malformed, lacks x, y or z, or has a colour or label field
+/// of another size.
 RawCloud load_pcd(const std::string& path);
+/// The same from a seekable stream; `origin` names it in messages.
+RawCloud read_pcd(std::istream& in, const std::string& origin);
 
 /// Writes the output points of `result` as a binary PCD (unorganised, map frame): fields
 /// x y z (float), rgb (packed, only with colour), angle (float, a), voxel (int32) and colour

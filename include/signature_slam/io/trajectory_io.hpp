@@ -27,9 +27,12 @@ class TrajectoryFormatError : public std::runtime_error {
 };
 
 /// Parses TUM text. Stamps are read exactly (decimal seconds to integer nanoseconds, digits
-/// beyond 1 ns refused); quaternions within 1e-2 of unit norm are normalised, others refused.
-/// Throws TrajectoryFormatError naming `origin` and the line for a wrong field count, a
-/// non-number, a non-finite value, a bad quaternion or a stamp before the previous one (equal
+/// beyond 1 ns refused, |t| at most 9223372035 s, so nanosecond integers are refused as out of
+/// range). Quaternions within 1e-2 of unit norm are normalised (files written with few digits
+/// are a little off), others refused: a quaternion far from unit norm is not a rotation, and
+/// normalising it would hide a wrong column order or a corrupt file. Positions beyond 1e9 m are
+/// refused. Throws TrajectoryFormatError naming `origin` and the line for a wrong field count,
+/// a non-number, a non-finite value, a bad quaternion or a stamp before the previous one (equal
 /// stamps are accepted: the TUM ground-truth files round stamps to 0.1 ms and repeat some).
 Trajectory read_tum(std::istream& in, const std::string& origin);
 /// Reads a TUM file; a file that cannot be opened is a TrajectoryFormatError naming it.

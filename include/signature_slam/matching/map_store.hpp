@@ -9,8 +9,8 @@
 // the database page by page (SQLite backup API) into a temporary file in the target's directory,
 // fsyncs it, renames it over the target and fsyncs the directory: a crash or an exception at any
 // point leaves the previous file intact. `load` reads the file read-only, checks it (SQLite
-// header and size, integrity, application id, schema version, every row) and only then returns
-// a map; nothing is written to the file.
+// header and size, integrity, application id, schema version, the tables and their columns, the
+// R*Tree, every row) and only then returns a map; nothing is written to the file.
 //
 // File layout (schema version 1): one row per landmark in one R*Tree table, the extent box as
 // the indexed columns and the signature in auxiliary columns (so a row, its index entry and a

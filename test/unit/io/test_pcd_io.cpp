@@ -1,9 +1,12 @@
 // load_pcd on the real PCD flavours of ../shared/data (x y z rgba, x y z, label x y z rgba;
-// binary_compressed) and save_features_pcd read back through load_pcd.
+// binary_compressed), read_pcd on streams, and save_features_pcd read back through load_pcd.
+// (Malformed files: test_pcd_corpus; agreement with PCL's reader: test_pcd_io_pcl.)
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <sstream>
 
 #include "common/test_data.hpp"
 #include "signature_slam/features/features.hpp"
@@ -73,6 +76,25 @@ TEST(LoadPcd, BadFilesAreNamed) {
   std::ofstream(no_xyz) << "VERSION 0.7\nFIELDS a b\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nWIDTH 1\n"
                            "HEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2\n";
   EXPECT_NE(message(no_xyz).find("no float field 'x'"), std::string::npos);
+}
+
+// read_pcd reads a stream as load_pcd reads a file, and names the stream's origin.
+TEST(LoadPcd, StreamsAsFiles) {
+  const std::string path = test::data_file("pcl/milk_color.pcd");
+  std::ifstream file(path, std::ios::binary);
+  const RawCloud a = read_pcd(file, "milk");
+  const RawCloud b = load_pcd(path);
+  EXPECT_EQ(a.width, b.width);
+  EXPECT_EQ(a.rgb, b.rgb);
+  ASSERT_EQ(a.xyz.size(), b.xyz.size());
+  EXPECT_EQ(std::memcmp(a.xyz.data(), b.xyz.data(), 4 * a.xyz.size()), 0);
+  std::istringstream text("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\n");
+  try {
+    read_pcd(text, "in memory");
+    FAIL() << "accepted a header without DATA";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("load_pcd: in memory: no DATA line"), std::string::npos);
+  }
 }
 
 // The written positions and colours come back through the reader (float positions, so to

@@ -119,13 +119,23 @@ TEST(TrajectoryIo, MalformedLinesNameFileAndLine) {
       {"1 0 0 0 0 0 0 0.5\n", "traj.txt:1: quaternion norm 0.5"},
       {"abc 0 0 0 0 0 0 1\n", "traj.txt:1: time stamp 'abc'"},
       {"1e9 0 0 0 0 0 0 1\n", "traj.txt:1: time stamp '1e9'"},
-      {"1.0000000001 0 0 0 0 0 0 1\n", "is not decimal seconds"},
+      {"1.0000000001 0 0 0 0 0 0 1\n", "traj.txt:1: time stamp '1.0000000001' is finer than 1 ns"},
+      {"9223372036 0 0 0 0 0 0 1\n", "traj.txt:1: time stamp '9223372036' is out of range"},
+      {"1305031102160407000 0 0 0 0 0 0 1\n", "nanoseconds? TUM stamps are seconds"},
+      {"1 2e9 0 0 0 0 0 1\n", "traj.txt:1: field 2 (2e+09) is beyond 1e+09 m"},
       {"2 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 1\n", "traj.txt:2: time stamp 1.000000000 is before"},
   };
   for (const auto& [text, expected] : cases)
     EXPECT_NE(error_of(text).find(expected), std::string::npos)
         << "'" << text << "' gave '" << error_of(text) << "'";
   EXPECT_EQ(error_of("1.000000000 0 0 0 0 0 0 1\n1 0 0 0 0 0 0 1\n"), "");
+  // The largest stamps int64 nanoseconds hold, and leading zeros, are read exactly.
+  std::istringstream edge("9223372035.999999999 0 0 0 0 0 0 1\n-9223372035.5 0 0 0 0 0 0 1\n");
+  EXPECT_THROW(read_tum(edge, "edge"), TrajectoryFormatError);  // second is before the first
+  std::istringstream largest("-9223372035.5 0 0 0 0 0 0 1\n0009223372035.999999999 0 0 0 0 0 0 1\n");
+  const Trajectory t = read_tum(largest, "largest");
+  EXPECT_EQ(t[0].stamp_ns, -9223372035500000000);
+  EXPECT_EQ(t[1].stamp_ns, 9223372035999999999);
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
-// PointCloud2 and image conversion: round trips, driver layouts and malformed messages.
+// PointCloud2 and image conversion: round trips, driver layouts and malformed messages (the
+// hostile ones of the corpus: test_msg_corpus).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -101,7 +102,8 @@ TEST(CloudMsg, RefusesMalformedMessages) {
   EXPECT_NE(error_of(truncated).find("disagrees with data size"), std::string::npos);
   sensor_msgs::PointCloud2 wide = msg;
   wide.width += 1;
-  EXPECT_NE(error_of(wide).find("disagrees"), std::string::npos);
+  EXPECT_NE(error_of(wide).find("is less than width x point_step = 4 x"), std::string::npos)
+      << error_of(wide);
   sensor_msgs::PointCloud2 no_z = msg;
   no_z.fields.erase(no_z.fields.begin() + 2);
   EXPECT_NE(error_of(no_z).find("needs FLOAT32 fields x, y, z (has: x, y, rgb)"),

@@ -1,0 +1,3 @@
+example:
+  leaf: 0.05
+  leaf: 0.5

@@ -1,0 +1,2 @@
+example:
+  offset: [1, .nan, 3]

@@ -1,0 +1,2 @@
+example:
+  leaf: 1e999

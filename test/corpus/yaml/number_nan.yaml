@@ -1,0 +1,2 @@
+example:
+  leaf: .nan

@@ -1,0 +1,2 @@
+example:
+	leaf: 0.05

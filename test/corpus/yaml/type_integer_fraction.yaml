@@ -1,0 +1,2 @@
+example:
+  count: 2.5

@@ -1,0 +1,2 @@
+example:
+  offset: [a, b, c]

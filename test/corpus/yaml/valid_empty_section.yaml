@@ -1,0 +1,2 @@
+example: {}
+other: {anything: 1}
