@@ -129,6 +129,9 @@ if(NOT SIGNATURE_SLAM_CORE_ONLY)
                    --work ${CMAKE_CURRENT_BINARY_DIR}/benchmark_smoke)
   set_tests_properties(benchmark_smoke PROPERTIES TIMEOUT 600 ENVIRONMENT
                        "PATH=${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}:$ENV{PATH}")
+  # benchmark.py's plausibility check of the figures, on made-up results.
+  add_test(NAME benchmark_check
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_benchmark_check.py)
   find_package(rostest REQUIRED)
   foreach(launch loop.test node.test)
     add_rostest(${PROJECT_SOURCE_DIR}/test/rostest/${launch} DEPENDENCIES signature_slam_ros)

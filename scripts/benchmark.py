@@ -6,6 +6,7 @@ plots under docs/benchmark/ and the generated section of BENCHMARKS.md.
 Run through scripts/benchmark (which builds first and puts the tools on PATH)."""
 import argparse
 import json
+import math
 import os
 import subprocess
 import sys
@@ -243,17 +244,56 @@ def write_benchmarks(lines):
         f.write(text)
 
 
-def check(results, docs):
-    """Fails unless every run produced finite figures and every plot was written."""
-    for name in SEQUENCES:
-        r = results[name]
-        for value in (r["ate"]["rmse"], r["ate_odometry"]["rmse"], r["summary"]["map_bytes"]):
-            if not value == value or value < 0:  # NaN or negative
-                sys.exit(f"benchmark: {name}: bad figure {value}")
+# Plausible ranges of the figures (a figure outside is a broken run, not a slow machine): ATE and
+# RPE of a room-sized simulation, milliseconds of a frame, bytes of a landmark.
+PLAUSIBLE = {"ate": (0.0, 100.0), "rpe": (0.0, 100.0), "ms": (0.0, 1e6), "share": (0.0, 1.0),
+             "bytes_per_landmark": (1.0, 1e5), "compression_ratio": (1.0, 1e12)}
+
+
+def implausible(what, value, lo, hi):
+    """Why `value` is not a finite number in [lo, hi], or None."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return f"{what} is {value!r}, not a number"
+    if not math.isfinite(value) or not lo <= value <= hi:
+        return f"{what} = {value} is outside [{lo:g}, {hi:g}]"
+    return None
+
+
+def problems_of(name, r, expected_frames):
+    """Every implausible figure of one sequence's results."""
+    s = r["summary"]
+    checks = [(f"{name}: frames", s["frames"], 1, expected_frames),
+              (f"{name}: skipped frames", s["skipped_frames"], 0, s["frames"]),
+              (f"{name}: landmarks", s["landmarks"], 1, 1e6),
+              (f"{name}: map bytes", s["map_bytes"], 1, 1e9)]
+    checks += [(f"{name}: {k}", s[k], *PLAUSIBLE[k]) for k in ("bytes_per_landmark", "compression_ratio")]
+    for key in ("ate", "ate_odometry", "rpe"):
+        kind = "rpe" if key == "rpe" else "ate"
+        checks += [(f"{name}: {key} {k}", r[key][k], *PLAUSIBLE[kind]) for k in ("rmse", "mean", "max")]
+    for stage, q in s["ms"].items():
+        checks += [(f"{name}: ms {stage} {k}", q[k], *PLAUSIBLE["ms"]) for k in ("median", "p95")]
+    a = s.get("association")
+    if a is not None:
+        checks += [(f"{name}: association {k}", a[k], *PLAUSIBLE["share"]) for k in ("precision", "duplicates")]
+    return [p for p in (implausible(*c) for c in checks) if p]
+
+
+def check(results, docs, quick=False):
+    """Fails unless every figure is a finite number in its plausible range and every plot was
+    written."""
+    problems = []
+    for name, spec in SEQUENCES.items():
+        sim = dict(spec["simulator"], **(QUICK if quick else {}))
+        problems += problems_of(name, results[name], sim["laps"] * sim["frames_per_lap"])
         for kind in ("top", "landmarks", "ms", "bytes"):
             png = os.path.join(docs, f"{name}_{kind}.png")
             if not os.path.isfile(png) or os.path.getsize(png) < 1000:
-                sys.exit(f"benchmark: {png} was not written")
+                problems.append(f"{png} was not written")
+    for row in results.get("alpha_sweep", []):
+        problems += [p for p in (implausible(f"alpha {row['alpha']}: landmarks", row["landmarks"], 1, 1e6),
+                                 implausible(f"alpha {row['alpha']}: ate", row["ate"], *PLAUSIBLE["ate"])) if p]
+    if problems:
+        sys.exit("benchmark: implausible results:\n  " + "\n  ".join(problems))
 
 
 def main():
@@ -279,7 +319,8 @@ def main():
         ate_odom = evaluate(groundtruth, files["odom.txt"])
         plots = plot_sequence(name, files, frames, groundtruth, summary, docs)
         lines += sequence_report(name, sim, summary, frames, ate, ate_odom, plots)
-        results[name] = {"summary": summary, "ate": ate["ate"], "ate_odometry": ate_odom["ate"]}
+        results[name] = {"summary": summary, "ate": ate["ate"], "ate_odometry": ate_odom["ate"],
+                         "rpe": ate["rpe"]}
         print(f"benchmark: {name}: EKF ATE {ate['ate']['rmse']:.3f} m, odometry {ate_odom['ate']['rmse']:.3f} m",
               file=sys.stderr)
     if not args.no_sweep:
@@ -291,7 +332,7 @@ def main():
         lines += sweep_report(rows)
         results["alpha_sweep"] = [{"alpha": a, "landmarks": s["landmarks"], "ate": e["ate"]["rmse"]}
                                   for a, s, e in rows]
-    check(results, docs)
+    check(results, docs, args.quick)
     if not args.quick:
         write_benchmarks(lines)
     results["seconds"] = round(time.time() - started, 1)
