@@ -35,4 +35,5 @@
   <test_depend>benchmark</test_depend>
   <test_depend>python3-matplotlib</test_depend>
   <test_depend>python3-sklearn</test_depend>
+  <test_depend>clang</test_depend>  <!-- scripts/fuzz: libFuzzer and the sanitizer runtimes -->
 </package>
