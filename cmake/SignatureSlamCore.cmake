@@ -9,6 +9,7 @@
 # "<module>/<name>.hpp" through signature_slam_private.
 
 set(SIGNATURE_SLAM_CORE_SOURCES
+  src/common/config.cpp
   src/common/yaml_params.cpp
   src/display/colour_display.cpp
   src/display/ellipsoid.cpp
@@ -27,6 +28,7 @@ set(SIGNATURE_SLAM_CORE_SOURCES
   src/io/lzf.cpp
   src/io/pcd_header.cpp
   src/io/pcd_io.cpp
+  src/io/pcd_write.cpp
   src/io/rgbd_sequence.cpp
   src/io/trajectory_io.cpp
   src/matching/decision.cpp
@@ -38,7 +40,6 @@ set(SIGNATURE_SLAM_CORE_SOURCES
   src/matching/map_sqlite.cpp
   src/matching/map_store.cpp
   src/pipeline/pipeline.cpp
-  src/pipeline/pipeline_config.cpp
   src/pipeline/pose_covariance.cpp
   src/pipeline/run_statistics.cpp
   src/sampler/cluster_draws.cpp
@@ -54,7 +55,6 @@ set(SIGNATURE_SLAM_SIM_SOURCES
   src/sim/camera.cpp
   src/sim/config.cpp
   src/sim/path.cpp
-  src/sim/pcd.cpp
   src/sim/scene.cpp
   src/sim/simulator.cpp
   src/sim/world.cpp)

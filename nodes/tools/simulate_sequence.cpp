@@ -1,4 +1,4 @@
-// simulate_sequence: writes a simulated Kinect sequence (issue 7) to a folder: one binary PCD per
+// simulate_sequence: writes a simulated Kinect sequence to a folder: one binary PCD per
 // frame (x y z rgb label, camera frame), groundtruth.txt (T_map_base) and odometry.txt
 // (T_odom_base) in TUM format, and objects.txt (the scene's objects, for association scoring).
 #include <cstdio>
@@ -7,33 +7,22 @@
 #include <string>
 
 #include "cli.hpp"
-#include "signature_slam/common/yaml_params.hpp"
+#include "config_file.hpp"
+#include "signature_slam/io/pcd_io.hpp"
 #include "signature_slam/io/trajectory_io.hpp"
 #include "signature_slam/sim/simulator.hpp"
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: simulate_sequence --out DIR [--config YAML] [--seed N] [--frames N]\n"
-    "  --out DIR      folder to write (created if missing)\n"
-    "  --config YAML  config file; its 'simulator' section is used (default: built-in defaults)\n"
-    "  --seed N       random seed (default 1)\n"
-    "  --frames N     write only the first N frames (default: laps x frames_per_lap)\n"
-    "Writes frame_NNNNNN.pcd, groundtruth.txt, odometry.txt and objects.txt into DIR.\n";
+constexpr const char* kDescription =
+    "Writes a simulated Kinect sequence: frame_NNNNNN.pcd, groundtruth.txt, odometry.txt and\n"
+    "objects.txt into DIR.";
 
-unsigned long long parse_count(const std::string& name, const std::string& text) {
-  std::size_t used = 0;
-  unsigned long long value = 0;
-  try {
-    value = std::stoull(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || text[0] == '-')
-    throw std::invalid_argument("--" + name + " expects a non-negative integer, got '" + text +
-                                "'");
-  return value;
-}
+struct Options {
+  std::string out, config;
+  unsigned long long seed = 1;
+  long long frames = -1;
+};
 
 void write_objects(const std::string& path, const signature_slam::Scene& scene) {
   std::ofstream out(path);
@@ -48,23 +37,14 @@ void write_objects(const std::string& path, const signature_slam::Scene& scene) 
   }
 }
 
-int run(int argc, char** argv) {
+int run(const Options& o) {
   using namespace signature_slam;
-  const cli::Args args(argc, argv, {});
-  if (args.help()) {
-    std::fputs(kUsage, stdout);
-    return 0;
-  }
-  args.allow_only({"out", "config", "seed", "frames"});
-  if (!args.positional().empty())
-    throw std::invalid_argument("unexpected argument '" + args.positional().front() + "'");
-  const std::string out_dir = args.require("out");
-  SimulatorConfig cfg;
-  if (args.has("config")) load_config(YamlParamSource::from_file(args.get("config")), cfg);
-  Rng rng(parse_count("seed", args.get("seed", "1")));
+  const std::string& out_dir = o.out;
+  const Validated<SimulatorConfig> cfg = load_config<SimulatorConfig>(cli::config_source(o.config));
+  Rng rng(static_cast<Rng::result_type>(o.seed));
   Simulator sim(cfg, rng);
-  const auto limit = args.has("frames") ? parse_count("frames", args.get("frames"))
-                                        : static_cast<unsigned long long>(sim.frame_count());
+  const auto limit = o.frames >= 0 ? static_cast<unsigned long long>(o.frames)
+                                   : static_cast<unsigned long long>(sim.frame_count());
   std::filesystem::create_directories(out_dir);
   write_objects(out_dir + "/objects.txt", sim.scene());
   Trajectory truth, odom;
@@ -72,7 +52,7 @@ int run(int argc, char** argv) {
   while (truth.size() < limit && sim.next(frame)) {
     char name[32];
     std::snprintf(name, sizeof name, "/frame_%06zu.pcd", frame.index);
-    write_pcd(out_dir + name, frame.cloud);
+    save_pcd(out_dir + name, frame.cloud);
     truth.push_back({frame.stamp_ns, frame.T_map_base});
     odom.push_back({frame.stamp_ns, frame.T_odom_base});
   }
@@ -86,5 +66,12 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return signature_slam::cli::run_tool("simulate_sequence", [&] { return run(argc, argv); });
+  CLI::App app(kDescription, "simulate_sequence");
+  Options o;
+  app.add_option("--out", o.out, "folder to write (created if missing)")->required();
+  app.add_option("--config", o.config, "YAML file; its 'simulator' section is used");
+  signature_slam::cli::number(app, "--seed", o.seed, "random seed");
+  signature_slam::cli::number(app, "--frames", o.frames,
+                              "write only the first N frames (-1: laps x frames_per_lap)");
+  return signature_slam::cli::run_tool(app, argc, argv, [&] { return run(o); });
 }

@@ -1,7 +1,7 @@
 // PCD input without PCL: the header is parsed and checked first (io/pcd_header.hpp), then the
 // data is read with bounds known in advance (ascii, binary, binary_compressed as PCL writes
-// them); nothing is allocated before its size is checked against the file's length. And a small
-// binary PCD writer for the features of a frame.
+// them); nothing is allocated before its size is checked against the file's length.
+// The writers are in pcd_write.cpp.
 #include "signature_slam/io/pcd_io.hpp"
 
 #include <algorithm>
@@ -305,35 +305,6 @@ RawCloud load_pcd(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("load_pcd: " + path + ": cannot open it");
   return read_pcd(in, path);
-}
-
-void save_features_pcd(const std::string& path, const FeatureResult& result) {
-  const Observations& obs = result.obs;
-  const bool colour = obs.has_colour();
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error("save_features_pcd: cannot write " + path);
-  const std::string bins = std::to_string(kColourBins);
-  out << "# .PCD v0.7 - signature_slam features\nVERSION 0.7\n"
-      << "FIELDS x y z" << (colour ? " rgb" : "") << " angle voxel" << (colour ? " colour" : "")
-      << "\nSIZE 4 4 4" << (colour ? " 4" : "") << " 4 4" << (colour ? " 4" : "") << "\nTYPE F F F"
-      << (colour ? " U" : "") << " F I" << (colour ? " I" : "") << "\nCOUNT 1 1 1"
-      << (colour ? " 1" : "") << " 1 1" << (colour ? " " + bins : "") << "\nWIDTH " << obs.size()
-      << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << obs.size() << "\nDATA binary\n";
-  const auto put = [&out](auto value) {
-    out.write(reinterpret_cast<const char*>(&value), sizeof(value));
-  };
-  for (std::size_t r = 0; r < obs.size(); ++r) {
-    const auto row = static_cast<Eigen::Index>(r);
-    for (int d = 0; d < 3; ++d) put(static_cast<float>(obs.positions(row, d)));
-    if (colour) {
-      put(static_cast<std::uint32_t>((result.rgb[3 * r] << 16) | (result.rgb[3 * r + 1] << 8) |
-                                     result.rgb[3 * r + 2]));
-    }
-    put(static_cast<float>(obs.angles[row]));
-    put(static_cast<std::int32_t>(obs.voxel[r]));
-    for (int b = 0; colour && b < obs.colour_bins(); ++b) put(obs.colour_counts(row, b));
-  }
-  if (!out) throw std::runtime_error("save_features_pcd: write failed for " + path);
 }
 
 }  // namespace signature_slam

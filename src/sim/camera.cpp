@@ -1,4 +1,4 @@
-// The simulated Kinect (issue 7): per-pixel ray casting with screen-space culling of objects,
+// The simulated Kinect: per-pixel ray casting with screen-space culling of objects,
 // range limits, depth noise sigma(z) = k z^2 and colour noise.
 #include <algorithm>
 #include <cmath>
@@ -111,21 +111,18 @@ Intrinsics scaled_intrinsics(const SimulatorConfig& cfg) {
   const double sx = cfg.width / 640.0;
   const double sy = cfg.height / 480.0;
   // Pixel centres scale about the image corner: u + 0.5 is a continuous coordinate.
-  return Intrinsics{cfg.width,
-                    cfg.height,
-                    cfg.fx * sx,
-                    cfg.fy * sy,
-                    (cfg.cx + 0.5) * sx - 0.5,
-                    (cfg.cy + 0.5) * sy - 0.5};
+  const PinholeIntrinsics pinhole{cfg.fx * sx, cfg.fy * sy, (cfg.cx + 0.5) * sx - 0.5,
+                                  (cfg.cy + 0.5) * sy - 0.5};
+  return Intrinsics{pinhole, cfg.width, cfg.height};
 }
 
-DepthCamera::DepthCamera(const SimulatorConfig& cfg)
-    : k_((cfg.validate(), scaled_intrinsics(cfg))),
-      min_range_(cfg.min_range),
-      max_range_(cfg.max_range),
-      depth_noise_(cfg.depth_noise),
-      colour_noise_(cfg.colour_noise),
-      frame_id_(cfg.camera_frame) {
+DepthCamera::DepthCamera(const Validated<SimulatorConfig>& cfg)
+    : k_(scaled_intrinsics(cfg)),
+      min_range_(cfg->min_range),
+      max_range_(cfg->max_range),
+      depth_noise_(cfg->depth_noise),
+      colour_noise_(cfg->colour_noise),
+      frame_id_(cfg->camera_frame) {
   rays_.reserve(static_cast<std::size_t>(k_.width) * static_cast<std::size_t>(k_.height));
   for (int v = 0; v < k_.height; ++v)
     for (int u = 0; u < k_.width; ++u)

@@ -2,7 +2,7 @@
 // config/*.yaml. Top-level keys are sections, their members the parameters:
 //
 //   features:
-//     leaf_size: 0.03
+//     leaf: 0.03
 //
 // The document is checked when it is loaded, whatever keys a config then reads: sections are maps
 // (or empty), section and parameter names are words given once, and no parameter (nor element of

@@ -1,5 +1,5 @@
-// Reading Kinect PCD files into RawCloud and writing the features of a frame as a PCD.
-// No PCL in this header.
+// Reading Kinect PCD files into RawCloud, and writing clouds and the features of a frame as
+// binary PCD files. No PCL in this header.
 #pragma once
 
 #include <iosfwd>
@@ -21,6 +21,11 @@ namespace signature_slam {
 RawCloud load_pcd(const std::string& path);
 /// The same from a seekable stream; `origin` names it in messages.
 RawCloud read_pcd(std::istream& in, const std::string& origin);
+
+/// Writes `cloud` as a binary PCD v0.7 file with fields x y z rgb (packed as PCL does) label, its
+/// organisation kept; rgb and label are 0 when the cloud has none. Throws std::invalid_argument
+/// for a malformed cloud and std::runtime_error naming the file when it cannot be written.
+void save_pcd(const std::string& path, const RawCloud& cloud);
 
 /// Writes the output points of `result` as a binary PCD (unorganised, map frame): fields
 /// x y z (float), rgb (packed, only with colour), angle (float, a), voxel (int32) and colour

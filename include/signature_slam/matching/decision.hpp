@@ -38,16 +38,12 @@ namespace signature_slam {
 struct DecisionConfig {
   static constexpr const char* kSection = "decision";
 
-  // Gating: a landmark farther than this from the cluster mean is never a candidate.
-  // Wide enough for the drift of a partly seen object's mean between views plus the pose error
-  // before a loop closes: on the simulated room both reach 0.3-0.5 m at the first revisit
-  // (BENCHMARKS.md), and a tighter gate makes a duplicate instead of closing the loop.
-  double search_radius = 0.8;  // m, about 27 voxels of the default 3 cm grid
+  // m, gate: a landmark whose mean is farther from the cluster mean is never a candidate; wide
+  // enough for a partly seen object's drift plus the pose error before a loop closes.
+  double search_radius = 0.8;
   // Per-divergence thresholds and their switches (a candidate must pass every enabled one).
   bool use_gaussian_kl = true;  // switch
-  // nats, KL(N_o || N_l): a whole object against a half view. Clusters that hold whole objects
-  // (sampler/q0 4) differ more in shape between views: in loop.test's second lap a 663-point view
-  // of a mapped object 5 cm from its landmark had 20.1, and 20 made it a duplicate.
+  // nats, KL(N_o || N_l): a whole object against a half view (BENCHMARKS.md, decision).
   double max_gaussian_kl = 25.0;
   bool use_gaussian_w2 = true;      // switch
   double max_gaussian_w2 = 0.5;     // m, W2(N_o, N_l); pose error plus a half-seen object's drift
@@ -68,28 +64,26 @@ struct DecisionConfig {
   // Regularisation of the Gaussian divergences.
   double covariance_floor = kCovarianceFloor;  // m^2, floor on covariance eigenvalues, > 0
 
-  void validate() const;
-
   template <class V>
   void visit(V&& v) {
-    v("search_radius", search_radius);
+    v("search_radius", search_radius, positive());
     v("use_gaussian_kl", use_gaussian_kl);
-    v("max_gaussian_kl", max_gaussian_kl);
+    v("max_gaussian_kl", max_gaussian_kl, positive());
     v("use_gaussian_w2", use_gaussian_w2);
-    v("max_gaussian_w2", max_gaussian_w2);
+    v("max_gaussian_w2", max_gaussian_w2, positive());
     v("use_exponential_kl", use_exponential_kl);
-    v("max_exponential_kl", max_exponential_kl);
+    v("max_exponential_kl", max_exponential_kl, positive());
     v("use_exponential_h2", use_exponential_h2);
-    v("max_exponential_h2", max_exponential_h2);
+    v("max_exponential_h2", max_exponential_h2, greater_than(0.0) && at_most(1.0));
     v("use_categorical_kl", use_categorical_kl);
-    v("max_categorical_kl", max_categorical_kl);
-    v("weight_gaussian_kl", weight_gaussian_kl);
-    v("weight_gaussian_w2", weight_gaussian_w2);
-    v("weight_exponential_kl", weight_exponential_kl);
-    v("weight_exponential_h2", weight_exponential_h2);
-    v("weight_categorical_kl", weight_categorical_kl);
-    v("merge_decay", merge_decay);
-    v("covariance_floor", covariance_floor);
+    v("max_categorical_kl", max_categorical_kl, positive());
+    v("weight_gaussian_kl", weight_gaussian_kl, non_negative());
+    v("weight_gaussian_w2", weight_gaussian_w2, non_negative());
+    v("weight_exponential_kl", weight_exponential_kl, non_negative());
+    v("weight_exponential_h2", weight_exponential_h2, non_negative());
+    v("weight_categorical_kl", weight_categorical_kl, non_negative());
+    v("merge_decay", merge_decay, greater_than(0.0) && at_most(1.0));
+    v("covariance_floor", covariance_floor, positive());
   }
 };
 
@@ -110,8 +104,8 @@ struct ClusterDecision {
 
 class DecisionLayer {
  public:
-  /// Validates `config`; the map must outlive the layer.
-  DecisionLayer(const DecisionConfig& config, MapStore& map);
+  /// A plain config is checked here (ConfigError naming the key); the map must outlive the layer.
+  DecisionLayer(Validated<DecisionConfig> config, MapStore& map);
 
   /// Matches the clusters of one frame (stamp in ns), updates matched landmarks and adds new
   /// ones. Throws std::invalid_argument naming the cluster when one is not a valid signature

@@ -19,7 +19,6 @@ struct ExampleConfig {
   int count = 10;                                    // points
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // m
 
-  void validate() const {}
   template <class V>
   void visit(V&& v) {
     v("leaf", leaf);
@@ -32,8 +31,7 @@ class YamlCorpus : public ::testing::TestWithParam<CorpusEntry> {};
 
 TEST_P(YamlCorpus, RefusedWithTheFileAndTheKeyOrRead) {
   test::expect_outcome<ConfigError>(GetParam(), true, [&] {
-    ExampleConfig config;
-    load_config(YamlParamSource::from_file(GetParam().path), config);
+    static_cast<void>(load_config<ExampleConfig>(YamlParamSource::from_file(GetParam().path)));
   });
 }
 
