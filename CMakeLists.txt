@@ -5,8 +5,11 @@ project(signature_slam VERSION 0.1.0 LANGUAGES C CXX)
 #  - as a catkin package (the default; scripts/setup does it): core library, ROS glue, nodes,
 #    tools, GoogleTest suites and rostest integration tests;
 #  - SIGNATURE_SLAM_CORE_ONLY=ON: plain CMake, no ROS at all: the core library and its unit tests
-#    (.ci/run uses it for the sanitizer build).
+#    (scripts/sanitize uses it for the sanitizer build); with SIGNATURE_SLAM_MESSAGES=ON also the
+#    conversion of ROS messages (src/ros/cloud_msg.cpp, against Debian's sensor_msgs headers and
+#    roscpp_serialization, no catkin) and its tests.
 option(SIGNATURE_SLAM_CORE_ONLY "Build only the ROS-free core library and its unit tests" OFF)
+option(SIGNATURE_SLAM_MESSAGES "Core-only build: add the ROS message conversion and its tests" OFF)
 option(SIGNATURE_SLAM_BENCHMARKS "Build the Google Benchmark binaries" ON)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -49,6 +52,8 @@ endif()
 include(SignatureSlamCore)
 if(NOT SIGNATURE_SLAM_CORE_ONLY)
   include(SignatureSlamRos)
+elseif(SIGNATURE_SLAM_MESSAGES)
+  include(SignatureSlamMessages)
 endif()
 
 if(SIGNATURE_SLAM_CORE_ONLY)

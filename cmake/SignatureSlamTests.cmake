@@ -97,6 +97,11 @@ if(SIGNATURE_SLAM_BENCHMARKS)
   signature_slam_benchmark(bench_simulator signature_slam_sim)
 endif()
 
+if(SIGNATURE_SLAM_CORE_ONLY AND SIGNATURE_SLAM_MESSAGES)
+  signature_slam_unit_test(ros/test_cloud_msg signature_slam_messages)
+  signature_slam_unit_test(ros/test_msg_corpus signature_slam_messages)
+endif()
+
 if(NOT SIGNATURE_SLAM_CORE_ONLY)
   # Tests of the ROS glue link the ROS library.
   signature_slam_unit_test(ros/test_cloud_msg signature_slam_ros)
