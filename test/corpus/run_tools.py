@@ -83,6 +83,13 @@ def main():
             problem = check(args.tool, tool, cmd, os.path.join(args.corpus, rel), ok, words)
             if problem:
                 problems.append(problem)
+    if tool == "evaluate_trajectory":  # a flag with a bad number is named with the type it expects
+        valid_tum = os.path.join(args.corpus, "tum", "valid.txt")
+        runs += 1
+        problem = check(args.tool, tool, ["--ref", valid_tum, "--est", valid_tum, "--max-diff", "1e"],
+                        "1e", False, ["--max-diff: expected a number, got '1e'"])
+        if problem:
+            problems.append(problem)
     for p in problems:
         print(p, file=sys.stderr)
     print(f"run_tools: {tool}: {runs} runs, {len(problems)} failed")
