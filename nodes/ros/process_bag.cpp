@@ -302,8 +302,7 @@ int run(const Options& options) {
     throw std::runtime_error(options.bag + " has no messages on " + *topic +
                              "; its topics: " + topics_of(bag));
   }
-  ros_glue::SlamDriver driver(settings.pipeline, {settings.ros->map_frame,
-                                                  settings.ros->odom_frame,
+  ros_glue::SlamDriver driver(settings.pipeline, {settings.ros->map_frame, settings.ros->odom_frame,
                                                   settings.ros->base_frame});
   BagRun bag_run(bag, driver);
   if (settings.ros->input == "images") {

@@ -12,7 +12,9 @@
 namespace signature_slam {
 namespace {
 
-bool is_plain_scalar(const YAML::Node& node) { return node.IsScalar() && node.Tag() == "?"; }
+bool is_plain_scalar(const YAML::Node& node) {
+  return node.IsScalar() && node.Tag() == "?";
+}
 
 // Why a parameter's value cannot be a number of this file, or "": a plain scalar that YAML reads
 // as a non-finite float (.nan, .inf) or a decimal number beyond the range of a double.
@@ -32,7 +34,9 @@ std::string number_problem(const YAML::Node& node) {
   return "";
 }
 
-std::string key_text(const YAML::Node& key) { return key.IsScalar() ? key.Scalar() : ""; }
+std::string key_text(const YAML::Node& key) {
+  return key.IsScalar() ? key.Scalar() : "";
+}
 
 // The document's shape, checked once on loading: a map of sections, each a map of parameters
 // (or empty), names that are words and given once, and no number a parameter cannot hold.
@@ -51,9 +55,8 @@ void check_document(const YAML::Node& root, const std::string& origin) {
       const std::string key = name + "/" + entry.first.Scalar();
       require(keys.insert(entry.first.Scalar()).second, key, "given twice" + in);
       std::string problem = number_problem(entry.second);
-      for (std::size_t i = 0; problem.empty() && entry.second.IsSequence() &&
-                              i < entry.second.size();
-           ++i) {
+      for (std::size_t i = 0;
+           problem.empty() && entry.second.IsSequence() && i < entry.second.size(); ++i) {
         problem = number_problem(entry.second[i]);
       }
       require(problem.empty(), key, problem + in);
@@ -95,10 +98,10 @@ struct YamlParamSource::Impl {
     } catch (const YAML::Exception&) {
       const bool range = std::is_same_v<T, int> && is_integer_text(node.Scalar());
       throw ConfigError(key + ": " +
-                        (range ? "'" + node.Scalar() + "' is out of range for an integer in " +
-                                     origin
-                               : std::string("expected ") + type + " in " + origin + ", got '" +
-                                     node.Scalar() + "'"));
+                        (range
+                             ? "'" + node.Scalar() + "' is out of range for an integer in " + origin
+                             : std::string("expected ") + type + " in " + origin + ", got '" +
+                                   node.Scalar() + "'"));
     }
     return true;
   }

@@ -60,7 +60,7 @@ std::uint32_t unsigned32(const Line& line, const std::string& key) {
   return static_cast<std::uint32_t>(value);
 }
 
-const char* const kKeys[] = {"VERSION", "FIELDS", "SIZE",   "TYPE", "COUNT",
+const char* const kKeys[] = {"VERSION", "FIELDS", "SIZE",      "TYPE",  "COUNT",
                              "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS"};
 
 // Reads the lines up to DATA; returns DATA's line and sets the data offset and line. The last
@@ -90,7 +90,8 @@ Line read_lines(const std::string& text, bool whole_file, std::map<std::string, 
     }
     bool known = false;
     for (const char* k : kKeys) known = known || key == k;
-    if (!known) fail(number, "unknown header line '" + printable(key) + "' (no DATA line before it?)");
+    if (!known)
+      fail(number, "unknown header line '" + printable(key) + "' (no DATA line before it?)");
     if (!lines.emplace(key, Line{number, tokens}).second) fail(number, key + " given twice");
   }
 }
@@ -136,7 +137,8 @@ void read_fields(const std::map<std::string, Line>& lines, PcdHeader& header) {
     f.type = types[i][0];
     f.size = static_cast<std::uint32_t>(size);
     if (f.type == 'F' && f.size != 4 && f.size != 8) {
-      fail(size_line.number, what + ": a float (TYPE F) has SIZE 4 or 8, not " + std::to_string(size));
+      fail(size_line.number,
+           what + ": a float (TYPE F) has SIZE 4 or 8, not " + std::to_string(size));
     }
     const std::int64_t count = integer(count_line, "COUNT", counts[i]);
     if (count < 1 || count > std::int64_t{kMaxPcdPointBytes}) {
@@ -165,10 +167,10 @@ void read_shape(const std::map<std::string, Line>& lines, PcdHeader& header) {
   header.height = has_height ? unsigned32(lines.at("HEIGHT"), "HEIGHT") : 1;
   header.points = std::uint64_t{header.width} * header.height;
   if (header.points != points) {
-    fail(points_line->second.number,
-         "WIDTH x HEIGHT = " + std::to_string(header.width) + " x " +
-             std::to_string(header.height) + " = " + std::to_string(header.points) +
-             " disagrees with POINTS " + std::to_string(points));
+    fail(points_line->second.number, "WIDTH x HEIGHT = " + std::to_string(header.width) + " x " +
+                                         std::to_string(header.height) + " = " +
+                                         std::to_string(header.points) + " disagrees with POINTS " +
+                                         std::to_string(points));
   }
 }
 

@@ -101,8 +101,7 @@ std::vector<std::uint8_t> read_bytes(std::istream& in, std::size_t n) {
   return out;
 }
 
-std::vector<std::uint8_t> read_binary(std::istream& in, const PcdHeader& header,
-                                      std::size_t left) {
+std::vector<std::uint8_t> read_binary(std::istream& in, const PcdHeader& header, std::size_t left) {
   const std::uint64_t need = header.points * header.point_step;
   if (need > left) {
     throw PcdError("DATA binary: POINTS x point size = " + std::to_string(header.points) + " x " +
@@ -125,9 +124,8 @@ std::vector<std::uint8_t> read_compressed(std::istream& in, const PcdHeader& hea
   const std::string what = "DATA binary_compressed: ";
   if (uncompressed != need) {
     throw PcdError(what + "uncompressed size " + std::to_string(uncompressed) +
-                   " disagrees with POINTS x stored point size = " +
-                   std::to_string(header.points) + " x " + std::to_string(stored_step) + " = " +
-                   std::to_string(need));
+                   " disagrees with POINTS x stored point size = " + std::to_string(header.points) +
+                   " x " + std::to_string(stored_step) + " = " + std::to_string(need));
   }
   if (compressed > left - 8) {
     throw PcdError(what + "compressed size " + std::to_string(compressed) + ", the file has " +
@@ -186,8 +184,8 @@ std::vector<std::uint8_t> read_ascii(std::istream& in, const PcdHeader& header, 
   for (const PcdField& f : header.fields) elements += f.count;
   if (header.points * 2 * elements > std::uint64_t{left} + 1) {
     throw PcdError("DATA ascii: POINTS " + std::to_string(header.points) + " of " +
-                   std::to_string(elements) + " values need more than the " +
-                   std::to_string(left) + " bytes after the header");
+                   std::to_string(elements) + " values need more than the " + std::to_string(left) +
+                   " bytes after the header");
   }
   const std::vector<std::uint8_t> text = read_bytes(in, left);
   std::vector<std::uint8_t> data(static_cast<std::size_t>(header.points * header.point_step));
@@ -216,7 +214,8 @@ std::vector<std::uint8_t> read_ascii(std::istream& in, const PcdHeader& header, 
     std::uint8_t* out = data.data() + point * header.point_step;
     try {
       for (int w = 0; w < 5; ++w) {
-        if (wanted[w] != nullptr) parse_value(tokens[first[w]], *wanted[w], out + wanted[w]->offset);
+        if (wanted[w] != nullptr)
+          parse_value(tokens[first[w]], *wanted[w], out + wanted[w]->offset);
       }
     } catch (const PcdError& e) {
       throw PcdError(where + e.what());

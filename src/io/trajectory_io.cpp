@@ -46,8 +46,9 @@ StampNs parse_stamp(const std::string& token, const std::string& origin, std::si
   while (frac.size() > 9 && frac.back() == '0') frac.pop_back();
   if (frac.size() > 9) fail(origin, line, quoted + " is finer than 1 ns");
   frac.resize(9, '0');
-  const StampNs ns = (digits == std::string::npos ? 0 : std::stoll(whole.substr(digits))) * kNsPerS +
-                     std::stoll(frac);
+  const StampNs ns =
+      (digits == std::string::npos ? 0 : std::stoll(whole.substr(digits))) * kNsPerS +
+      std::stoll(frac);
   return negative ? -ns : ns;
 }
 

@@ -68,12 +68,15 @@ void check_schema(const std::string& path, sqlite3* db) {
         "observations", "sig"}},
       {"meta", {"key", "value"}}};
   for (const auto& [name, expected] : tables) {
-    Stmt sql = prepare(db, "SELECT lower(sql) FROM sqlite_master WHERE type = 'table' AND name = ?1");
+    Stmt sql =
+        prepare(db, "SELECT lower(sql) FROM sqlite_master WHERE type = 'table' AND name = ?1");
     check(db, sqlite3_bind_text(sql.get(), 1, name, -1, SQLITE_STATIC), "bind");
-    if (sqlite3_step(sql.get()) != SQLITE_ROW) fail(path, std::string("wrong schema: no table '") + name + "'");
+    if (sqlite3_step(sql.get()) != SQLITE_ROW)
+      fail(path, std::string("wrong schema: no table '") + name + "'");
     const unsigned char* text = sqlite3_column_text(sql.get(), 0);
-    const bool rtree = text != nullptr && std::string(reinterpret_cast<const char*>(text)).find(
-                                               "using rtree(") != std::string::npos;
+    const bool rtree =
+        text != nullptr &&
+        std::string(reinterpret_cast<const char*>(text)).find("using rtree(") != std::string::npos;
     if (std::string(name) == "landmark" && !rtree) {
       fail(path, "wrong schema: 'landmark' is not an R*Tree table");
     }
@@ -85,8 +88,8 @@ void check_schema(const std::string& path, sqlite3* db) {
       columns.emplace_back(column == nullptr ? "" : reinterpret_cast<const char*>(column));
     }
     if (columns != expected) {
-      fail(path, std::string("wrong schema: table '") + name + "' has columns (" +
-                     joined(columns) + "), expected (" + joined(expected) + ")");
+      fail(path, std::string("wrong schema: table '") + name + "' has columns (" + joined(columns) +
+                     "), expected (" + joined(expected) + ")");
     }
   }
 }

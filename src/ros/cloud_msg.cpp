@@ -38,7 +38,8 @@ std::uint64_t element_bytes(std::uint8_t datatype) {
 // the rows exactly the data. Nothing is allocated before this passes.
 void check_layout(const sensor_msgs::PointCloud2& msg) {
   const auto n = [](std::uint64_t v) { return std::to_string(v); };
-  if (msg.is_bigendian) throw std::invalid_argument("PointCloud2: big-endian data is not supported");
+  if (msg.is_bigendian)
+    throw std::invalid_argument("PointCloud2: big-endian data is not supported");
   for (const auto& field : msg.fields) {
     const std::uint64_t bytes = element_bytes(field.datatype) * field.count;
     if (element_bytes(field.datatype) == 0) {
@@ -172,20 +173,19 @@ std::vector<T> pixels(const sensor_msgs::Image& image, std::size_t row_bytes) {
   return out;
 }
 
-PinholeIntrinsics intrinsics(const sensor_msgs::CameraInfo& info,
-                             const sensor_msgs::Image& depth) {
+PinholeIntrinsics intrinsics(const sensor_msgs::CameraInfo& info, const sensor_msgs::Image& depth) {
   const PinholeIntrinsics k{info.K[0], info.K[4], info.K[2], info.K[5]};
   if (!(k.fx > 0.0) || !(k.fy > 0.0) || !std::isfinite(k.fx) || !std::isfinite(k.fy) ||
       !std::isfinite(k.cx) || !std::isfinite(k.cy)) {
-    throw std::invalid_argument("camera_info: K must have finite fx, fy > 0 and finite cx, cy "
-                                "(an uncalibrated camera publishes K = 0)");
+    throw std::invalid_argument(
+        "camera_info: K must have finite fx, fy > 0 and finite cx, cy "
+        "(an uncalibrated camera publishes K = 0)");
   }
   if ((info.width != 0 || info.height != 0) &&
       (info.width != depth.width || info.height != depth.height)) {
     throw std::invalid_argument("camera_info: " + std::to_string(info.width) + " x " +
                                 std::to_string(info.height) + ", the depth image is " +
-                                std::to_string(depth.width) + " x " +
-                                std::to_string(depth.height));
+                                std::to_string(depth.width) + " x " + std::to_string(depth.height));
   }
   return k;
 }
@@ -201,10 +201,10 @@ std::vector<std::uint8_t> colour_pixels(const sensor_msgs::Image& colour,
   if (colour.width != depth.width || colour.height != depth.height) {
     throw std::invalid_argument("colour image: " + std::to_string(colour.width) + " x " +
                                 std::to_string(colour.height) + ", the depth image is " +
-                                std::to_string(depth.width) + " x " +
-                                std::to_string(depth.height));
+                                std::to_string(depth.width) + " x " + std::to_string(depth.height));
   }
-  std::vector<std::uint8_t> rgb = pixels<std::uint8_t>(colour, check_image(colour, "colour image", 3, false));
+  std::vector<std::uint8_t> rgb =
+      pixels<std::uint8_t>(colour, check_image(colour, "colour image", 3, false));
   if (bgr)
     for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) std::swap(rgb[i], rgb[i + 2]);
   return rgb;

@@ -19,7 +19,9 @@ struct CorpusEntry {
   std::vector<std::string> words;  // which its error message must contain otherwise
 };
 
-inline std::string corpus_dir() { return SIGNATURE_SLAM_CORPUS_DIR; }
+inline std::string corpus_dir() {
+  return SIGNATURE_SLAM_CORPUS_DIR;
+}
 
 /// The entries of one kind (the folder: "pcd", "map", ...), from both lists; none is an error.
 inline std::vector<CorpusEntry> corpus_entries(const std::string& kind) {

@@ -43,7 +43,7 @@ class WireWalk {
     if (!header() || !skip(8) || !u32(fields)) return false;  // height, width
     for (std::uint32_t i = 0; i < fields; ++i)
       if (!array() || !skip(9)) return false;  // name, offset, datatype, count
-    return skip(9) && array() && skip(1);  // is_bigendian, point_step, row_step, data, is_dense
+    return skip(9) && array() && skip(1);      // is_bigendian, point_step, row_step, data, is_dense
   }
   bool image() { return header() && skip(8) && array() && skip(5) && array(); }
   bool camera_info() {

@@ -10,9 +10,9 @@
 #include "signature_slam/matching/map_store.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const std::string path = (std::filesystem::temp_directory_path() /
-                                   ("fuzz_map_" + std::to_string(::getpid()) + ".db"))
-                                      .string();
+  static const std::string path =
+      (std::filesystem::temp_directory_path() / ("fuzz_map_" + std::to_string(::getpid()) + ".db"))
+          .string();
   std::FILE* file = std::fopen(path.c_str(), "wb");
   if (file == nullptr) return 0;
   const bool written = std::fwrite(data, 1, size, file) == size;

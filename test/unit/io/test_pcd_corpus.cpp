@@ -29,10 +29,10 @@ INSTANTIATE_TEST_SUITE_P(Corpus, PcdCorpus, ::testing::ValuesIn(test::corpus_ent
 // The generator writes the same four points (one NaN) in each encoding: x y z, packed colour,
 // label.
 TEST(PcdCorpusValues, EveryEncodingGivesTheWrittenPoints) {
-  const float xyz[4][3] = {{0.1f, 0.2f, 1.0f}, {NAN, NAN, NAN}, {-0.3f, 0.05f, 1.5f},
-                           {0.25f, -0.1f, 0.9f}};
-  const std::uint8_t rgb[4][3] = {{0xff, 0x80, 0x00}, {0, 0, 0}, {0x00, 0x80, 0xff},
-                                  {0x10, 0x20, 0x30}};
+  const float xyz[4][3] = {
+      {0.1f, 0.2f, 1.0f}, {NAN, NAN, NAN}, {-0.3f, 0.05f, 1.5f}, {0.25f, -0.1f, 0.9f}};
+  const std::uint8_t rgb[4][3] = {
+      {0xff, 0x80, 0x00}, {0, 0, 0}, {0x00, 0x80, 0xff}, {0x10, 0x20, 0x30}};
   const std::uint32_t labels[4] = {21, 0, 22, 21};
   for (const char* name : {"valid_binary.pcd", "valid_ascii.pcd", "valid_compressed.pcd",
                            "valid_organised_rgb_float.pcd"}) {

@@ -26,7 +26,8 @@ template <class T>
 T at(const pcl::PCLPointCloud2& blob, std::size_t i, const pcl::PCLPointField& f) {
   T value;
   const std::size_t row = i / blob.width, col = i % blob.width;
-  std::memcpy(&value, &blob.data[row * blob.row_step + col * blob.point_step + f.offset], sizeof(T));
+  std::memcpy(&value, &blob.data[row * blob.row_step + col * blob.point_step + f.offset],
+              sizeof(T));
   return value;
 }
 

@@ -132,7 +132,8 @@ TEST(TrajectoryIo, MalformedLinesNameFileAndLine) {
   // The largest stamps int64 nanoseconds hold, and leading zeros, are read exactly.
   std::istringstream edge("9223372035.999999999 0 0 0 0 0 0 1\n-9223372035.5 0 0 0 0 0 0 1\n");
   EXPECT_THROW(read_tum(edge, "edge"), TrajectoryFormatError);  // second is before the first
-  std::istringstream largest("-9223372035.5 0 0 0 0 0 0 1\n0009223372035.999999999 0 0 0 0 0 0 1\n");
+  std::istringstream largest(
+      "-9223372035.5 0 0 0 0 0 0 1\n0009223372035.999999999 0 0 0 0 0 0 1\n");
   const Trajectory t = read_tum(largest, "largest");
   EXPECT_EQ(t[0].stamp_ns, -9223372035500000000);
   EXPECT_EQ(t[1].stamp_ns, 9223372035999999999);

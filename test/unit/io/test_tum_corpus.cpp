@@ -13,9 +13,8 @@ using test::CorpusEntry;
 class TumCorpus : public ::testing::TestWithParam<CorpusEntry> {};
 
 TEST_P(TumCorpus, RefusedWithTheFileLineAndProblemOrRead) {
-  test::expect_outcome<TrajectoryFormatError>(GetParam(), true, [&] {
-    EXPECT_FALSE(read_tum(GetParam().path).empty());
-  });
+  test::expect_outcome<TrajectoryFormatError>(
+      GetParam(), true, [&] { EXPECT_FALSE(read_tum(GetParam().path).empty()); });
 }
 
 INSTANTIATE_TEST_SUITE_P(Corpus, TumCorpus, ::testing::ValuesIn(test::corpus_entries("tum")),

@@ -44,7 +44,8 @@ TEST_P(ImageCorpus, RefusedNamingTheImageOrRead) {
   const auto set = test::read_image_set(bytes.data(), bytes.size());
   ASSERT_TRUE(set) << GetParam().name << " is not a serialized image set";
   test::expect_outcome<std::invalid_argument>(GetParam(), false, [&] {
-    const RawCloud cloud = from_images(set->depth, set->colour ? &*set->colour : nullptr, set->info);
+    const RawCloud cloud =
+        from_images(set->depth, set->colour ? &*set->colour : nullptr, set->info);
     EXPECT_EQ(cloud.size(), std::size_t{set->depth.width} * set->depth.height);
   });
 }
