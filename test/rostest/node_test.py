@@ -73,8 +73,17 @@ class SlamNodeTest(unittest.TestCase):
         no_xyz = PointCloud2(header=good.header, height=1, width=1,
                              fields=[PointField("rgb", 0, PointField.FLOAT32, 1)],
                              point_step=4, row_step=4, data=bytes(4))
+        # A field offset near 2^32 wraps a 32-bit bounds check; point_step 0 with many points
+        # asked for gigabytes.
+        far = PointCloud2(header=good.header, height=1, width=1,
+                          fields=[PointField("x", 2**32 - 4, PointField.FLOAT32, 1),
+                                  PointField("y", 4, PointField.FLOAT32, 1),
+                                  PointField("z", 8, PointField.FLOAT32, 1)],
+                          point_step=12, row_step=12, data=bytes(12))
+        no_step = PointCloud2(header=good.header, height=65536, width=65536, fields=good.fields,
+                              point_step=0, row_step=0, data=b"")
         count = len(self.poses)
-        for msg in (short, no_xyz):
+        for msg in (short, no_xyz, far, no_step):
             self.feeder.cloud_pub.publish(msg)
             rospy.sleep(1.0)
         self.assertEqual(len(self.poses), count, "a malformed cloud produced a pose")
