@@ -669,10 +669,10 @@ def bags(c):
         c.expected.append((d + name, expect))
 
     write("hostile_clouds.bag", True, [good, bad_offset, step_zero, big],
-          "ok:frame 2 skipped: PointCloud2: field 'x' (offset 4294967292, 4 bytes) lies outside"
-          " point_step 16|frame 3 skipped|frame 4 skipped: PointCloud2: big-endian")
+          "ok:frame 1 skipped: PointCloud2: field 'x' (offset 4294967292, 4 bytes) lies outside"
+          " point_step 16|frame 2 skipped|frame 3 skipped: PointCloud2: big-endian")
     write("no_tf.bag", False, [good],
-          "error:has no /tf or /tf_static messages|frame 1 skipped: no transform")
+          "error:has no /tf or /tf_static messages|frame 0 skipped: no transform")
 
 
 def generate(root, with_ros=True):
