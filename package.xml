@@ -55,6 +55,7 @@
   <test_depend>python3-sklearn</test_depend>
   <test_depend>xvfb</test_depend>
   <test_depend>imagemagick</test_depend>
+  <test_depend>clang</test_depend>  <!-- scripts/fuzz: libFuzzer and the sanitizer runtimes -->
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
