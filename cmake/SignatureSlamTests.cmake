@@ -8,7 +8,8 @@ endif()
 add_library(signature_slam_test_common INTERFACE)
 target_include_directories(signature_slam_test_common INTERFACE ${PROJECT_SOURCE_DIR}/test)
 target_compile_definitions(signature_slam_test_common INTERFACE
-  SIGNATURE_SLAM_DEFAULT_DATA_DIR="${SIGNATURE_SLAM_DEFAULT_DATA_DIR}")
+  SIGNATURE_SLAM_DEFAULT_DATA_DIR="${SIGNATURE_SLAM_DEFAULT_DATA_DIR}"
+  SIGNATURE_SLAM_FIXTURE_DIR="${SIGNATURE_SLAM_REPO_ROOT}/data/fixtures")
 
 # signature_slam_unit_test(<module>/test_<name> [libraries...])
 function(signature_slam_unit_test path)
@@ -53,6 +54,7 @@ signature_slam_unit_test(matching/test_decision)
 signature_slam_unit_test(matching/test_decision_real)
 signature_slam_unit_test(matching/test_divergence)
 signature_slam_unit_test(matching/test_map_store)
+signature_slam_unit_test(pipeline/test_cluster_fixture signature_slam_sim)
 signature_slam_unit_test(pipeline/test_pipeline signature_slam_sim)
 signature_slam_unit_test(pipeline/test_run_statistics)
 signature_slam_unit_test(sampler/test_cluster_model)
