@@ -27,13 +27,13 @@ std::string json(const signature_slam::FeatureResult& r) {
                 "{\"input_points\": %zu, \"finite_points\": %zu, \"in_range_points\": %zu, "
                 "\"voxels\": %zu, \"outliers_removed\": %zu, \"plane_points_removed\": %zu, "
                 "\"isolated_removed\": %zu, \"output_points\": %zu, \"colour\": %s, "
-                "\"colour_bins\": %d, \"empty_reason\": \"%s\", \"ms\": {\"crop\": %.3f, "
-                "\"voxel\": %.3f, \"outliers\": %.3f, \"planes\": %.3f, \"neighbours\": %.3f, "
+                "\"colour_bins\": %d, \"empty_reason\": \"%s\", \"ms\": {\"voxel\": %.3f, "
+                "\"outliers\": %.3f, \"planes\": %.3f, \"neighbours\": %.3f, "
                 "\"normals\": %.3f, \"fpfh\": %.3f, \"colour\": %.3f, \"total\": %.3f}}",
                 c.input_points, c.finite_points, c.in_range_points, c.voxels, c.outliers_removed,
                 c.plane_points_removed, c.isolated_removed, c.output_points,
-                r.colour ? "true" : "false", r.obs.colour_bins(), r.empty_reason.c_str(), t.crop,
-                t.voxel, t.outliers, t.planes, t.neighbours, t.normals, t.fpfh, t.colour, t.total);
+                r.colour ? "true" : "false", r.obs.colour_bins(), r.empty_reason.c_str(), t.voxel,
+                t.outliers, t.planes, t.neighbours, t.normals, t.fpfh, t.colour, t.total);
   return buffer;
 }
 

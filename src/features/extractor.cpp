@@ -140,16 +140,13 @@ FeatureResult FeatureExtractor::extract(const RawCloud& cloud,
     out.ms.total = std::chrono::duration<double, std::milli>(Clock::now() - begin).count();
     return std::move(out);
   };
-  const auto in_range =
-      features::crop(cloud, config_.min_depth, config_.max_depth, out.counts.finite_points);
-  out.counts.in_range_points = in_range.size();
-  out.ms.crop = ms_since(t);
-  if (in_range.empty()) return finish("no finite point within the depth range");
-
-  const features::VoxelGrid grid =
-      features::voxel_downsample(cloud, in_range, config_.leaf, config_.threads);
+  const features::VoxelGrid grid = features::voxel_downsample(
+      cloud, config_.min_depth, config_.max_depth, config_.leaf, config_.threads);
+  out.counts.finite_points = grid.finite;
+  out.counts.in_range_points = grid.in_range;
   out.counts.voxels = static_cast<std::size_t>(grid.points.rows());
   out.ms.voxel = ms_since(t);
+  if (grid.in_range == 0) return finish("no finite point within the depth range");
   const Kept kept = compact(grid, optional_filters(config_, grid, out, t));
   const features::PointGrid search(kept.points, static_cast<float>(config_.fpfh_radius));
   const features::Neighbourhoods nb =

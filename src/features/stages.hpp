@@ -17,22 +17,22 @@ using PointsF = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;
 using Fpfh = Eigen::Matrix<float, Eigen::Dynamic, 33, Eigen::RowMajor>;
 constexpr int kFpfhBins = 11;  // bins per FPFH sub-histogram (PCL's FPFHSignature33)
 
-/// Indices of the raw points with finite coordinates and sensor depth z in [min_depth, max_depth].
-/// `finite` receives the number of finite points.
-std::vector<std::uint32_t> crop(const RawCloud& cloud, double min_depth, double max_depth,
-                                std::size_t& finite);
-
 struct VoxelGrid {
   PointsF points;                    // m, sensor frame, centroid of each occupied voxel
   std::vector<std::uint8_t> rgb;     // 0-255, mean colour, 3 per voxel (empty without colour)
-  std::vector<std::int32_t> of_raw;  // per raw point: its voxel, -1 if not in `indices`
+  std::vector<std::int32_t> of_raw;  // per raw point: its voxel, -1 if cropped or not finite
+  std::size_t finite = 0;            // raw points with three finite coordinates
+  std::size_t in_range = 0;          // finite points with sensor depth z in [min_depth, max_depth]
 };
 
-/// One point per occupied voxel of edge `leaf` (m) of the raw points `indices`, in the order of
-/// pcl::VoxelGrid: voxels sorted by (i - i_min) + nx ((j - j_min) + ny (k - k_min)). The result
-/// does not depend on `threads`.
-VoxelGrid voxel_downsample(const RawCloud& cloud, const std::vector<std::uint32_t>& indices,
-                           double leaf, int threads = 1);
+/// Stages 1-2 in one pass over the raw cloud: of the points with finite coordinates and sensor
+/// depth z in [min_depth, max_depth] (m), one point per occupied voxel of edge `leaf` (m), in
+/// the order of pcl::VoxelGrid: voxels sorted by (i - i_min) + nx ((j - j_min) + ny (k - k_min)),
+/// (i, j, k) = floor(p / leaf) in float arithmetic. The result does not depend on `threads`.
+/// Throws std::invalid_argument when a point lies 2^30 leaves or more from the sensor or the
+/// extent has more than 4e18 cells (voxel index overflow).
+VoxelGrid voxel_downsample(const RawCloud& cloud, double min_depth, double max_depth, double leaf,
+                           int threads = 1);
 
 /// Statistical outlier removal (pcl::StatisticalOutlierRemoval, mean distance to `mean_k`
 /// neighbours beyond mean + stddev * sigma) among the points with keep[p]; clears their keep.

@@ -144,8 +144,7 @@ struct FeatureCounts {
 
 /// Milliseconds spent per stage (steady clock).
 struct StageTimes {
-  double crop = 0.0;        // ms, range crop and non-finite removal
-  double voxel = 0.0;       // ms, voxel grid
+  double voxel = 0.0;       // ms, range crop, non-finite removal and voxel grid (one pass)
   double outliers = 0.0;    // ms, statistical outlier removal
   double planes = 0.0;      // ms, RANSAC plane removal
   double neighbours = 0.0;  // ms, the shared radius search

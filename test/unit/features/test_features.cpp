@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
 
@@ -128,6 +129,80 @@ TEST(PointGrid, SearchesMatchBruteForce) {
     ASSERT_EQ(knn.size(), 25u);
     for (std::size_t i = 0; i < knn.size(); ++i) ASSERT_EQ(knn[i], by_distance[i].second);
   }
+}
+
+// The voxel stage against a brute-force grouping by floor(p / leaf) with std::map: the same
+// voxels in pcl::VoxelGrid's order (z, then y, then x index), centroids summed in double in
+// raw-point order (exact for these coordinates, so equal to the last bit), colours rounded, the
+// crop and the non-finite points dropped, and the same on any thread count (the 60,000 points
+// are scanned in parts that share voxels at their borders).
+TEST(VoxelGrid, MatchesBruteForceOnAnyThreadCount) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> uni(-0.4f, 0.4f);
+  RawCloud cloud;
+  cloud.width = 300;
+  cloud.height = 200;
+  for (std::uint32_t i = 0; i < cloud.width * cloud.height; ++i) {
+    const float u = static_cast<float>(i % cloud.width) / 300.0f - 0.5f;
+    const float v = static_cast<float>(i / cloud.width) / 200.0f - 0.5f;
+    const float z = i % 97 == 0 ? std::numeric_limits<float>::quiet_NaN()
+                                : (i % 89 == 0 ? 9.0f : 1.5f + 0.05f * uni(rng));
+    cloud.xyz.insert(cloud.xyz.end(), {u * z, v * z, z});
+    cloud.rgb.insert(cloud.rgb.end(), {static_cast<std::uint8_t>(i % 256),
+                                       static_cast<std::uint8_t>(i / 7 % 256), 200});
+  }
+  constexpr double kLeaf = 0.03, kMin = 0.3, kMax = 8.0;
+  struct Sum {
+    Eigen::Vector3d xyz = Eigen::Vector3d::Zero();
+    std::array<int, 3> rgb{};
+    int count = 0;
+    std::vector<std::size_t> raw;
+  };
+  std::map<std::array<std::int64_t, 3>, Sum> voxels;  // keyed (k, j, i): pcl::VoxelGrid's order
+  std::size_t finite = 0;
+  const float inv = 1.0f / static_cast<float>(kLeaf);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const float* p = &cloud.xyz[3 * i];
+    if (!std::isfinite(p[2])) continue;
+    ++finite;
+    if (p[2] < kMin || p[2] > kMax) continue;
+    Sum& s = voxels[{static_cast<std::int64_t>(std::floor(p[2] * inv)),
+                     static_cast<std::int64_t>(std::floor(p[1] * inv)),
+                     static_cast<std::int64_t>(std::floor(p[0] * inv))}];
+    s.xyz += Eigen::Vector3d(p[0], p[1], p[2]);
+    for (int d = 0; d < 3; ++d) s.rgb[d] += cloud.rgb[3 * i + d];
+    ++s.count;
+    s.raw.push_back(i);
+  }
+  for (const int threads : {1, 2, 3}) {
+    const features::VoxelGrid grid = features::voxel_downsample(cloud, kMin, kMax, kLeaf, threads);
+    EXPECT_EQ(grid.finite, finite);
+    ASSERT_EQ(static_cast<std::size_t>(grid.points.rows()), voxels.size());
+    std::vector<std::int32_t> of_raw(cloud.size(), -1);
+    Eigen::Index row = 0;
+    for (const auto& [key, s] : voxels) {
+      const Eigen::Vector3f centroid = (s.xyz / s.count).cast<float>();
+      ASSERT_EQ(grid.points.row(row), centroid.transpose()) << "voxel " << row;
+      for (int d = 0; d < 3; ++d) {
+        ASSERT_EQ(grid.rgb[3 * row + d], (s.rgb[d] + s.count / 2) / s.count);
+      }
+      for (const std::size_t i : s.raw) of_raw[i] = static_cast<std::int32_t>(row);
+      ++row;
+    }
+    EXPECT_EQ(grid.of_raw, of_raw) << threads << " threads";
+  }
+}
+
+// A finite coordinate 2^30 leaves or more from the sensor is refused before any float is cast
+// to an integer (a cast out of range would be undefined behaviour).
+TEST(VoxelGrid, CoordinatesBeyondTheIndexRangeThrow) {
+  RawCloud cloud;
+  cloud.xyz = {0.0f, 0.0f, 1.0f, 1.0e30f, 0.0f, 1.0f, 0.1f, 0.0f, 1.0f};
+  cloud.width = 3;
+  cloud.height = 1;
+  EXPECT_THROW(features::voxel_downsample(cloud, 0.3, 8.0, 0.03), std::invalid_argument);
+  cloud.xyz[3] = -3.0e7f;  // 1e9 leaves: within range
+  EXPECT_EQ(features::voxel_downsample(cloud, 0.3, 8.0, 0.03).points.rows(), 3);
 }
 
 // On a plane every pair feature is 0, the FPFH is the plane's and a = 0 exactly (features.hpp);

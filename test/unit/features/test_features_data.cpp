@@ -51,9 +51,8 @@ TEST(FeaturesOnData, MilkSceneTableFlatCartonEdgesAndColours) {
   ASSERT_EQ(r.counts.finite_points, 241407u);  // data/README.md
   ASSERT_GT(r.obs.size(), 3000u);
 
-  std::size_t finite = 0;
-  const auto grid = features::voxel_downsample(
-      scene, features::crop(scene, config.min_depth, config.max_depth, finite), config.leaf);
+  const auto grid =
+      features::voxel_downsample(scene, config.min_depth, config.max_depth, config.leaf);
   std::vector<std::uint8_t> keep(static_cast<std::size_t>(grid.points.rows()), 1);
   std::size_t table_points = 0;
   ASSERT_EQ(features::remove_planes(grid.points, keep, 1, config.plane_distance,

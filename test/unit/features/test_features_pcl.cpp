@@ -22,9 +22,7 @@ class FeaturesVsPcl : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     cloud_ = new RawCloud(load_pcd(test::data_file("pcl/milk_cartoon_all_small_clorox.pcd")));
-    std::size_t finite = 0;
-    grid_ = new features::VoxelGrid(
-        features::voxel_downsample(*cloud_, features::crop(*cloud_, 0.0, 1.0e6, finite), kLeaf));
+    grid_ = new features::VoxelGrid(features::voxel_downsample(*cloud_, 0.0, 1.0e6, kLeaf));
   }
   static void TearDownTestSuite() {
     delete grid_;
