@@ -75,6 +75,8 @@ if(SIGNATURE_SLAM_BENCHMARKS)
   signature_slam_benchmark(bench_ekf)
   signature_slam_benchmark(bench_features signature_slam_eval signature_slam_private)
   signature_slam_benchmark(bench_map)
+  signature_slam_benchmark(bench_pipeline signature_slam_eval signature_slam_sim
+                           signature_slam_private)
   signature_slam_benchmark(bench_sampler)
   signature_slam_benchmark(bench_simulator signature_slam_sim)
 endif()

@@ -3,16 +3,21 @@
 // under AddressSanitizer Eigen allocates with its own aligned malloc while the PCL binaries use
 // plain malloc, and an Eigen buffer allocated on one side and freed on the other aborts (CI's
 // sanitizer build). Compiled here, allocation and release match.
+// GCC's -Wmaybe-uninitialized misfires inside PCL's plane-model templates compiled at -O3.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #define PCL_NO_PRECOMPILE
 #include "eval/pcl_reference.hpp"
 
 #include <pcl/features/fpfh_omp.h>
 #include <pcl/features/normal_3d_omp.h>
+#include <pcl/ModelCoefficients.h>
 #include <pcl/filters/filter.h>
+#include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
+#include <pcl/segmentation/sac_segmentation.h>
 
 #include <algorithm>
 
@@ -66,6 +71,30 @@ CloudRGB::Ptr downsample(const RawCloud& cloud, double leaf) {
   grid.filter(*out);
   return out;
 }
+
+}  // namespace
+
+struct VoxelGridPeer::Impl {
+  CloudRGB::Ptr cloud;
+};
+
+VoxelGridPeer::VoxelGridPeer(const RawCloud& cloud) : impl_(std::make_unique<Impl>()) {
+  impl_->cloud = to_pcl(cloud);
+}
+
+VoxelGridPeer::~VoxelGridPeer() = default;
+
+std::size_t VoxelGridPeer::filter(double leaf) const {
+  CloudRGB out;
+  pcl::VoxelGrid<pcl::PointXYZRGB> grid;
+  const auto l = static_cast<float>(leaf);
+  grid.setLeafSize(l, l, l);
+  grid.setInputCloud(impl_->cloud);
+  grid.filter(out);
+  return out.size();
+}
+
+namespace {
 
 template <class PointT>
 pcl::PointCloud<pcl::Normal>::Ptr pcl_normals(const typename pcl::PointCloud<PointT>::Ptr& cloud,
@@ -132,6 +161,36 @@ features::Fpfh fpfh(const features::PointsF& points, const features::PointsF& no
     for (int b = 0; b < 33; ++b) result(static_cast<Eigen::Index>(i), b) = (*out)[i].histogram[b];
   }
   return result;
+}
+
+std::vector<std::uint8_t> outlier_filter(const features::PointsF& points, int mean_k,
+                                         double stddev) {
+  pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
+  sor.setInputCloud(to_pcl(points));
+  sor.setMeanK(mean_k);
+  sor.setStddevMulThresh(stddev);
+  pcl::Indices kept;
+  sor.filter(kept);
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(points.rows()), 0);
+  for (const auto i : kept) out[static_cast<std::size_t>(i)] = 1;
+  return out;
+}
+
+Eigen::Vector4f plane(const features::PointsF& points, double distance, int iterations,
+                      std::vector<std::uint8_t>& inlier) {
+  pcl::SACSegmentation<pcl::PointXYZ> seg;
+  seg.setModelType(pcl::SACMODEL_PLANE);
+  seg.setMethodType(pcl::SAC_RANSAC);
+  seg.setDistanceThreshold(distance);
+  seg.setMaxIterations(iterations);
+  seg.setInputCloud(to_pcl(points));
+  pcl::PointIndices inliers;
+  pcl::ModelCoefficients coefficients;
+  seg.segment(inliers, coefficients);
+  inlier.assign(static_cast<std::size_t>(points.rows()), 0);
+  for (const auto i : inliers.indices) inlier[static_cast<std::size_t>(i)] = 1;
+  const Eigen::Vector4f model(coefficients.values.data());
+  return model / model.head<3>().norm();
 }
 
 std::vector<std::vector<int>> k_nearest(const features::PointsF& points, int k) {
