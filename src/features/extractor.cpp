@@ -82,14 +82,15 @@ std::vector<std::uint8_t> optional_filters(const FeaturesConfig& config,
   out.ms.outliers = ms_since(t);
   if (config.plane_removal) {
     const std::vector<std::uint8_t> keep_before = keep;
-    const auto planes = features::remove_planes(
-        grid.points, keep, config.plane_count, config.plane_distance, config.plane_iterations,
-        config.plane_min_points, out.counts.plane_points_removed);
+    const features::PlaneBand band{static_cast<float>(config.plane_distance), 0.0f};
+    const auto planes = features::remove_planes(grid.points, keep, config.plane_count, band,
+                                                config.plane_iterations, config.plane_min_points,
+                                                out.counts.plane_points_removed);
     out.counts.planes_removed = planes.size();
     if (config.plane_contact_height < config.plane_distance) {
       out.counts.plane_contacts_kept = features::restore_plane_contacts(
-          grid.points, planes, keep_before, keep, config.plane_distance,
-          config.plane_contact_height, kContactLeaves * config.leaf);
+          grid.points, planes, keep_before, keep, band, config.plane_contact_height,
+          kContactLeaves * config.leaf);
       out.counts.plane_points_removed -= out.counts.plane_contacts_kept;
     }
   }

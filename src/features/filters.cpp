@@ -1,59 +1,164 @@
-// The optional PCL filters of the feature pipeline (thesis Figure 10: "Stat removal", "RANSAC"):
-// statistical outlier removal and removal of dominant planes (floor, walls, table top).
-// PCL's templates are instantiated here rather than taken precompiled from the PCL libraries:
-// under AddressSanitizer Eigen allocates with its own aligned malloc while the PCL binaries use
-// plain malloc, and an Eigen buffer allocated on one side and freed on the other aborts (CI's
-// sanitizer build). Compiled here, allocation and release match.
-// GCC's -Wmaybe-uninitialized misfires inside PCL's plane-model templates compiled at -O3.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#define PCL_NO_PRECOMPILE
-#include <pcl/ModelCoefficients.h>
-#include <pcl/filters/statistical_outlier_removal.h>
-#include <pcl/point_types.h>
-#include <pcl/segmentation/sac_segmentation.h>
-
+// The optional filters of the feature pipeline (thesis Figure 10: "Stat removal", "RANSAC"):
+// statistical outlier removal, removal of dominant planes (floor, walls, table top) and the
+// plane contacts given back. The arithmetic follows pcl::StatisticalOutlierRemoval and
+// pcl::SACSegmentation (RANSAC, least-squares refit), checked against them in
+// test_features_pcl; RANSAC scores its hypotheses on a fixed-size sample of the points, so a
+// plane costs its iterations times the sample plus a few passes over the points.
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "features/stages.hpp"
 
 namespace signature_slam::features {
 namespace {
 
-// The kept points as a PCL cloud, and the point index of each of its rows.
-pcl::PointCloud<pcl::PointXYZ>::Ptr kept_cloud(const PointsF& points,
-                                               const std::vector<std::uint8_t>& keep,
-                                               std::vector<std::uint32_t>& rows) {
-  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  rows.clear();
+// RANSAC scores a hypothesis on at most this many points, drawn once per plane.
+constexpr std::size_t kPlaneSample = 2000;
+// RANSAC stops once a better plane is this unlikely to be drawn (pcl::SampleConsensus).
+constexpr double kPlaneConfidence = 0.99;
+// Least-squares refits of a plane to its inliers, at most.
+constexpr int kPlaneRefits = 5;
+// RANSAC's fixed seed: the same frame gives the same planes.
+constexpr std::uint32_t kPlaneSeed = 12345;
+
+// A uniform index below n (n < 2^32) from one 32-bit draw.
+std::uint32_t below(std::mt19937& rng, std::size_t n) {
+  return static_cast<std::uint32_t>((static_cast<std::uint64_t>(rng()) * n) >> 32);
+}
+
+// The points with keep[p] set.
+std::vector<std::uint32_t> kept_rows(const std::vector<std::uint8_t>& keep) {
+  std::vector<std::uint32_t> rows;
   for (std::uint32_t p = 0; p < keep.size(); ++p) {
-    if (keep[p] == 0) continue;
-    cloud->push_back(pcl::PointXYZ(points(p, 0), points(p, 1), points(p, 2)));
-    rows.push_back(p);
+    if (keep[p] != 0) rows.push_back(p);
   }
-  return cloud;
+  return rows;
+}
+
+// (n, d) through three points with |n| = 1, or false when they are (nearly) collinear.
+bool plane_through(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c,
+                   Eigen::Vector4f& plane) {
+  const Eigen::Vector3f normal = (b - a).cross(c - a);
+  const float norm = normal.norm();
+  if (!(norm > 1e-12f)) return false;
+  plane.head<3>() = normal / norm;
+  plane[3] = -plane.head<3>().dot(a);
+  return true;
+}
+
+// The least-squares plane (smallest principal axis through the centroid) of `rows`.
+Eigen::Vector4f fit_plane(const PointsF& points, const std::vector<std::uint32_t>& rows) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const std::uint32_t p : rows) mean += points.row(p).cast<double>().transpose();
+  mean /= static_cast<double>(rows.size());
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const std::uint32_t p : rows) {
+    const Eigen::Vector3d d = points.row(p).cast<double>().transpose() - mean;
+    scatter.noalias() += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(scatter);
+  const Eigen::Vector3d normal = eig.eigenvectors().col(0).normalized();
+  Eigen::Vector4f plane;
+  plane.head<3>() = normal.cast<float>();
+  plane[3] = static_cast<float>(-normal.dot(mean));
+  return plane;
+}
+
+float distance_to(const Eigen::Vector4f& plane, const PointsF& points, std::uint32_t p) {
+  return std::abs(points.row(p).dot(plane.head<3>()) + plane[3]);
+}
+
+bool within(const PlaneBand& band, const Eigen::Vector4f& plane, const PointsF& points,
+            std::uint32_t p) {
+  return distance_to(plane, points, p) < band.at(points(p, 2));
+}
+
+// RANSAC over `sample`: the three-point plane with the most sample points within the band
+// (false if no three points make a plane). Adaptive stop as pcl::RandomSampleConsensus, at most
+// `iterations` draws.
+bool ransac(const PointsF& points, const std::vector<std::uint32_t>& sample, const PlaneBand& band,
+            int iterations, std::mt19937& rng, Eigen::Vector4f& best) {
+  std::size_t best_count = 0;
+  const double log_miss = std::log(1.0 - kPlaneConfidence);
+  double needed = static_cast<double>(iterations);
+  for (int it = 0; it < iterations && it < needed; ++it) {
+    const std::uint32_t a = sample[below(rng, sample.size())];
+    const std::uint32_t b = sample[below(rng, sample.size())];
+    const std::uint32_t c = sample[below(rng, sample.size())];
+    Eigen::Vector4f plane;
+    if (a == b || b == c || a == c ||
+        !plane_through(points.row(a).transpose(), points.row(b).transpose(),
+                       points.row(c).transpose(), plane)) {
+      continue;
+    }
+    std::size_t count = 0;
+    for (const std::uint32_t p : sample) count += within(band, plane, points, p) ? 1 : 0;
+    if (count <= best_count) continue;
+    best_count = count;
+    best = plane;
+    const double w = static_cast<double>(count) / static_cast<double>(sample.size());
+    const double p_good = w * w * w;
+    needed = p_good >= 1.0 ? 0.0 : log_miss / std::log1p(-p_good);
+  }
+  return best_count > 0;
+}
+
+// The kept points within the band of `plane`.
+std::vector<std::uint32_t> inliers_of(const Eigen::Vector4f& plane, const PointsF& points,
+                                      const std::vector<std::uint8_t>& keep,
+                                      const PlaneBand& band) {
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t p = 0; p < keep.size(); ++p) {
+    if (keep[p] != 0 && within(band, plane, points, p)) out.push_back(p);
+  }
+  return out;
 }
 
 }  // namespace
 
 std::size_t remove_outliers(const PointsF& points, std::vector<std::uint8_t>& keep, int mean_k,
                             double stddev) {
-  std::vector<std::uint32_t> rows;
-  const auto cloud = kept_cloud(points, keep, rows);
-  if (cloud->size() <= static_cast<std::size_t>(mean_k)) return 0;
-  pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
-  sor.setInputCloud(cloud);
-  sor.setMeanK(mean_k);
-  sor.setStddevMulThresh(stddev);
-  pcl::Indices inliers;
-  sor.filter(inliers);
-  std::vector<std::uint8_t> inlier(rows.size(), 0);
-  for (const auto i : inliers) inlier[static_cast<std::size_t>(i)] = 1;
+  const std::vector<std::uint32_t> rows = kept_rows(keep);
+  const auto k = static_cast<std::size_t>(mean_k);
+  if (rows.size() <= k) return 0;
+  PointsF subset(static_cast<Eigen::Index>(rows.size()), 3);
+  Eigen::Vector3f lo = points.row(rows[0]).transpose(), hi = lo;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    subset.row(static_cast<Eigen::Index>(i)) = points.row(rows[i]);
+    lo = lo.cwiseMin(points.row(rows[i]).transpose());
+    hi = hi.cwiseMax(points.row(rows[i]).transpose());
+  }
+  // A cell holding about k points of a surface spanning the box (the search is exact anyway).
+  const Eigen::Vector3f extent = (hi - lo).cwiseMax(1e-6f);
+  const float area = extent.prod() / extent.minCoeff();
+  const float cell = std::sqrt(area * static_cast<float>(k) / static_cast<float>(rows.size()));
+  const PointGrid grid(subset, std::max(cell, 1e-6f));
+  const std::vector<std::uint8_t> usable(rows.size(), 1);
+  // pcl::StatisticalOutlierRemoval: each point's mean distance to its k nearest others, then
+  // mean + stddev * (sample standard deviation) of those means as the threshold.
+  std::vector<float> mean_distance(rows.size());
+  double sum = 0.0, sq_sum = 0.0;
+  for (std::uint32_t i = 0; i < rows.size(); ++i) {
+    const std::vector<std::uint32_t> nearest = grid.k_nearest(i, mean_k + 1, usable);
+    double total = 0.0;
+    for (std::size_t j = 1; j < nearest.size(); ++j) {
+      total += std::sqrt((subset.row(nearest[j]) - subset.row(i)).squaredNorm());
+    }
+    mean_distance[i] = static_cast<float>(total / static_cast<double>(mean_k));
+    sum += mean_distance[i];
+    sq_sum += static_cast<double>(mean_distance[i]) * mean_distance[i];
+  }
+  const auto n = static_cast<double>(rows.size());
+  const double variance = (sq_sum - sum * sum / n) / (n - 1.0);
+  const double threshold = sum / n + stddev * std::sqrt(std::max(variance, 0.0));
   std::size_t removed = 0;
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    if (inlier[r] == 0) {
-      keep[rows[r]] = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (mean_distance[i] > threshold) {
+      keep[rows[i]] = 0;
       ++removed;
     }
   }
@@ -61,28 +166,39 @@ std::size_t remove_outliers(const PointsF& points, std::vector<std::uint8_t>& ke
 }
 
 std::vector<Eigen::Vector4f> remove_planes(const PointsF& points, std::vector<std::uint8_t>& keep,
-                                           int count, double distance, int iterations,
+                                           int count, const PlaneBand& band, int iterations,
                                            int min_points, std::size_t& removed) {
   removed = 0;
   std::vector<Eigen::Vector4f> planes;
+  std::mt19937 rng(kPlaneSeed);
   for (int plane = 0; plane < count; ++plane) {
-    std::vector<std::uint32_t> rows;
-    const auto cloud = kept_cloud(points, keep, rows);
-    if (cloud->size() < static_cast<std::size_t>(min_points)) break;
-    pcl::SACSegmentation<pcl::PointXYZ> seg;
-    seg.setModelType(pcl::SACMODEL_PLANE);
-    seg.setMethodType(pcl::SAC_RANSAC);
-    seg.setDistanceThreshold(distance);
-    seg.setMaxIterations(iterations);
-    seg.setInputCloud(cloud);
-    pcl::PointIndices inliers;
-    pcl::ModelCoefficients coefficients;
-    seg.segment(inliers, coefficients);
-    if (inliers.indices.size() < static_cast<std::size_t>(min_points)) break;
-    for (const auto i : inliers.indices) keep[rows[static_cast<std::size_t>(i)]] = 0;
-    removed += inliers.indices.size();
-    Eigen::Vector4f model(coefficients.values.data());
-    planes.push_back(model / model.head<3>().norm());
+    std::vector<std::uint32_t> rows = kept_rows(keep);
+    if (rows.size() < static_cast<std::size_t>(min_points)) break;
+    // A uniform sample without replacement (the first kPlaneSample of a partial shuffle).
+    const std::size_t size = std::min(rows.size(), kPlaneSample);
+    for (std::size_t i = 0; i < size; ++i)
+      std::swap(rows[i], rows[i + below(rng, rows.size() - i)]);
+    rows.resize(size);
+    // As pcl::SACSegmentation: the best hypothesis's inliers, their least-squares plane and its
+    // inliers; then refitted to its own inliers while that gains points (the result depends
+    // less on which hypothesis won).
+    Eigen::Vector4f hypothesis;
+    if (!ransac(points, rows, band, iterations, rng, hypothesis)) break;
+    const std::vector<std::uint32_t> support = inliers_of(hypothesis, points, keep, band);
+    if (support.size() < 3) break;
+    Eigen::Vector4f model = fit_plane(points, support);
+    std::vector<std::uint32_t> inliers = inliers_of(model, points, keep, band);
+    for (int refit = 1; refit < kPlaneRefits; ++refit) {
+      const Eigen::Vector4f again = fit_plane(points, inliers);
+      std::vector<std::uint32_t> more = inliers_of(again, points, keep, band);
+      if (more.size() <= inliers.size()) break;
+      model = again;
+      inliers.swap(more);
+    }
+    if (inliers.size() < static_cast<std::size_t>(min_points)) break;
+    for (const std::uint32_t p : inliers) keep[p] = 0;
+    removed += inliers.size();
+    planes.push_back(model);
   }
   return planes;
 }
@@ -90,7 +206,7 @@ std::vector<Eigen::Vector4f> remove_planes(const PointsF& points, std::vector<st
 std::size_t restore_plane_contacts(const PointsF& points,
                                    const std::vector<Eigen::Vector4f>& planes,
                                    const std::vector<std::uint8_t>& keep_before,
-                                   std::vector<std::uint8_t>& keep, double distance,
+                                   std::vector<std::uint8_t>& keep, const PlaneBand& band,
                                    double min_height, double radius) {
   const auto height = [&](std::uint32_t p) {
     float h = std::numeric_limits<float>::infinity();
@@ -99,14 +215,16 @@ std::size_t restore_plane_contacts(const PointsF& points,
     }
     return h;
   };
-  const auto reach = static_cast<float>(distance + radius);
+  const auto r = static_cast<float>(radius);
   std::vector<std::uint32_t> rows;   // candidates and anchors
   std::vector<std::uint8_t> anchor;  // per entry of rows: an object point (else a candidate)
   for (std::uint32_t p = 0; p < keep.size(); ++p) {
     if (keep_before[p] == 0) continue;
     const float h = height(p);
     const bool candidate = keep[p] == 0 && h > min_height;
-    const bool is_anchor = keep[p] != 0 && h > 2.0f * static_cast<float>(distance) && h < reach;
+    // An anchor farther than a band and a radius from the planes cannot touch a candidate.
+    const float z = points(p, 2);
+    const bool is_anchor = keep[p] != 0 && h > 2.0f * band.at(z) && h < band.at(z + r) + r;
     if (!candidate && !is_anchor) continue;
     rows.push_back(p);
     anchor.push_back(is_anchor ? 1 : 0);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -40,24 +41,33 @@ VoxelGrid voxel_downsample(const RawCloud& cloud, double min_depth, double max_d
 std::size_t remove_outliers(const PointsF& points, std::vector<std::uint8_t>& keep, int mean_k,
                             double stddev);
 
-/// Removes up to `count` dominant planes, largest first, among the points with keep[p]
-/// (pcl::SACSegmentation, RANSAC, its fixed seed): inliers within `distance` (m); stops at a plane
-/// of fewer than `min_points` inliers. Returns the planes removed, as (n, d) with |n| = 1 and
-/// n . p + d the signed distance (m) of p; `removed` gets their points.
+/// The inlier band of a plane around a point at sensor depth z: `distance` (m), widened to
+/// 3 sigma(z) where the sensor's depth noise sigma(z) = noise z^2 (noise in 1/m) exceeds it.
+struct PlaneBand {
+  float distance = 0.02f;  // m
+  float noise = 0.0f;      // 1/m
+  float at(float z) const { return std::max(distance, 3.0f * noise * z * z); }
+};
+
+/// Removes up to `count` dominant planes, largest first, among the points with keep[p]: RANSAC
+/// (its fixed seed, hypotheses scored on a fixed-size sample of the points, at most `iterations`)
+/// with inliers within `band` of the plane, then least-squares refits, as pcl::SACSegmentation;
+/// stops at a plane of fewer than `min_points` inliers. Returns the planes removed, as (n, d)
+/// with |n| = 1 and n . p + d the signed distance (m) of p; `removed` gets their points.
 std::vector<Eigen::Vector4f> remove_planes(const PointsF& points, std::vector<std::uint8_t>& keep,
-                                           int count, double distance, int iterations,
+                                           int count, const PlaneBand& band, int iterations,
                                            int min_points, std::size_t& removed);
 
 /// Gives back the plane points that touch an object (features.hpp, stage 4): a point that
 /// remove_planes took (keep_before set, keep cleared) is kept again when it lies farther than
 /// `min_height` (m) from every plane of `planes` and within `radius` (m) of a point that no plane
-/// took and that stands more than 2 `distance` (m, the inlier distance remove_planes used) off
-/// every plane: an object, not the noise of a far plane. One pass: a point given back does not
-/// give back others. Returns the number of points given back.
+/// took and that stands more than twice its `band` (the band remove_planes used) off every plane:
+/// an object, not the noise of a far plane. One pass: a point given back does not give back
+/// others. Returns the number of points given back.
 std::size_t restore_plane_contacts(const PointsF& points,
                                    const std::vector<Eigen::Vector4f>& planes,
                                    const std::vector<std::uint8_t>& keep_before,
-                                   std::vector<std::uint8_t>& keep, double distance,
+                                   std::vector<std::uint8_t>& keep, const PlaneBand& band,
                                    double min_height, double radius);
 
 /// Radius neighbourhoods: the neighbours of point p (itself included, at distance 0) are

@@ -55,8 +55,9 @@ TEST(FeaturesOnData, MilkSceneTableFlatCartonEdgesAndColours) {
       features::voxel_downsample(scene, config.min_depth, config.max_depth, config.leaf);
   std::vector<std::uint8_t> keep(static_cast<std::size_t>(grid.points.rows()), 1);
   std::size_t table_points = 0;
-  ASSERT_EQ(features::remove_planes(grid.points, keep, 1, config.plane_distance,
-                                    config.plane_iterations, config.plane_min_points, table_points)
+  const features::PlaneBand band{static_cast<float>(config.plane_distance), 0.0f};
+  ASSERT_EQ(features::remove_planes(grid.points, keep, 1, band, config.plane_iterations,
+                                    config.plane_min_points, table_points)
                 .size(),
             1u);
 

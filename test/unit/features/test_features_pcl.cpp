@@ -1,4 +1,5 @@
-// The stages that replace PCL's (voxel grid, radius search + normals, FPFH, k-NN colour lookup)
+// The stages that replace PCL's (voxel grid, radius search + normals, FPFH, k-NN colour lookup,
+// outlier removal, RANSAC plane)
 // against PCL's own classes on the thesis's scene (pcl/milk_cartoon_all_small_clorox.pcd, 3 cm).
 #include <gtest/gtest.h>
 
@@ -100,6 +101,49 @@ TEST_F(FeaturesVsPcl, FpfhMatchesPcl) {
   EXPECT_GE(static_cast<double>(close), 0.99 * static_cast<double>(points.rows()));
   EXPECT_LT(worst, 10.0);
   EXPECT_LT(worst_angle, 0.01);
+}
+
+// Statistical outlier removal (20 neighbours, 1 standard deviation) against
+// pcl::StatisticalOutlierRemoval: the same mean distances up to float summation order (k-d tree
+// against grid), so only points within rounding of the threshold may differ: 99.9% the same.
+TEST_F(FeaturesVsPcl, OutlierRemovalMatchesPcl) {
+  const PointsF& points = grid_->points;
+  std::vector<std::uint8_t> keep(static_cast<std::size_t>(points.rows()), 1);
+  const std::size_t removed = features::remove_outliers(points, keep, 20, 1.0);
+  const std::vector<std::uint8_t> reference = pcl_reference::outlier_filter(points, 20, 1.0);
+  std::size_t same = 0, pcl_removed = 0;
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    same += keep[i] == reference[i] ? 1 : 0;
+    pcl_removed += reference[i] == 0 ? 1 : 0;
+  }
+  EXPECT_GT(pcl_removed, 100u);  // the test means something: the filter removes points here
+  EXPECT_GE(static_cast<double>(same), 0.999 * static_cast<double>(keep.size()));
+  EXPECT_NEAR(static_cast<double>(removed), static_cast<double>(pcl_removed), 4.0);
+}
+
+// The dominant plane (the table) against pcl::SACSegmentation with the same band (2 cm) and
+// iterations (200): both are RANSAC with a least-squares refit, ours scored on a sample of 2,000
+// of the 3,747 points and refitted until its inliers stop growing. Two fits of the same table's
+// ~3,400 inliers agree to a fraction of a degree and a millimetre; the inlier sets may differ
+// only by points within that margin of the band's edge: at most 1% of them.
+TEST_F(FeaturesVsPcl, PlaneMatchesPcl) {
+  const PointsF& points = grid_->points;
+  std::vector<std::uint8_t> keep(static_cast<std::size_t>(points.rows()), 1);
+  std::size_t removed = 0;
+  const auto planes = features::remove_planes(points, keep, 1, {0.02f, 0.0f}, 200, 500, removed);
+  ASSERT_EQ(planes.size(), 1u);
+  std::vector<std::uint8_t> inlier;
+  Eigen::Vector4f reference = pcl_reference::plane(points, 0.02, 200, inlier);
+  if (reference.head<3>().dot(planes[0].head<3>()) < 0.0f) reference = -reference;
+  EXPECT_GT(reference.head<3>().dot(planes[0].head<3>()), std::cos(0.5 * M_PI / 180.0));
+  EXPECT_NEAR(reference[3], planes[0][3], 0.001);
+  std::size_t differ = 0, pcl_inliers = 0;
+  for (std::size_t i = 0; i < keep.size(); ++i) {
+    differ += (keep[i] == 0) != (inlier[i] != 0) ? 1 : 0;
+    pcl_inliers += inlier[i];
+  }
+  EXPECT_GT(pcl_inliers, 2000u);
+  EXPECT_LE(static_cast<double>(differ), 0.01 * static_cast<double>(pcl_inliers));
 }
 
 // Colour signatures from our grid's k nearest against PCL's kd-tree k nearest. Neighbours are

@@ -10,7 +10,8 @@
 namespace signature_slam {
 namespace {
 
-constexpr double kDistance = 0.02;    // m, RANSAC inlier distance
+constexpr double kDistance = 0.02;  // m, RANSAC inlier distance
+const features::PlaneBand kBand{static_cast<float>(kDistance), 0.0f};
 constexpr double kMinHeight = 0.005;  // m, contact height
 constexpr double kRadius = 0.045;     // m, contact radius (1.5 leaves of 3 cm)
 
@@ -48,7 +49,7 @@ TEST(PlaneRemoval, FindsTheTableAndReturnsItsModel) {
   const features::PointsF points = scene.matrix();
   std::vector<std::uint8_t> keep(points.rows(), 1);
   std::size_t removed = 0;
-  const auto planes = features::remove_planes(points, keep, 3, kDistance, 200, 500, removed);
+  const auto planes = features::remove_planes(points, keep, 3, kBand, 200, 500, removed);
   // The table and the face's three rows at most 2 cm high are one plane; what is left (35 face
   // points) is fewer than 500, so the removal stops there.
   ASSERT_EQ(planes.size(), 1u);
@@ -73,10 +74,10 @@ TEST(PlaneRemoval, ContactsOfKeptPointsComeBack) {
   const std::vector<std::uint8_t> before(points.rows(), 1);
   std::vector<std::uint8_t> keep = before;
   std::size_t removed = 0;
-  const auto planes = features::remove_planes(points, keep, 1, kDistance, 200, 500, removed);
+  const auto planes = features::remove_planes(points, keep, 1, kBand, 200, 500, removed);
   ASSERT_EQ(planes.size(), 1u);
-  const std::size_t restored = features::restore_plane_contacts(points, planes, before, keep,
-                                                                kDistance, kMinHeight, kRadius);
+  const std::size_t restored =
+      features::restore_plane_contacts(points, planes, before, keep, kBand, kMinHeight, kRadius);
   EXPECT_EQ(restored, 2u * 7u);
   for (std::size_t p = 0; p < scene.first_face; ++p) EXPECT_EQ(keep[p], 0) << "table point " << p;
   for (std::size_t row = 0; row < scene.face_z.size(); ++row) {
@@ -96,11 +97,11 @@ TEST(PlaneRemoval, ContactsNeedAKeptNeighbour) {
   for (std::size_t p = scene.first_face + 4 * 7; p < before.size(); ++p) before[p] = 0;
   std::vector<std::uint8_t> keep = before;
   std::size_t removed = 0;
-  const auto planes = features::remove_planes(points, keep, 1, kDistance, 200, 500, removed);
+  const auto planes = features::remove_planes(points, keep, 1, kBand, 200, 500, removed);
   ASSERT_EQ(planes.size(), 1u);
-  EXPECT_EQ(features::restore_plane_contacts(points, planes, before, keep, kDistance, kMinHeight,
-                                             kRadius),
-            0u);
+  EXPECT_EQ(
+      features::restore_plane_contacts(points, planes, before, keep, kBand, kMinHeight, kRadius),
+      0u);
 }
 
 }  // namespace
