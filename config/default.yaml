@@ -83,6 +83,7 @@ features:
   plane_removal: true       # switch, remove dominant planes (floor, walls, table) with RANSAC
   plane_count: 3            # planes, at most this many removed, largest first
   plane_distance: 0.02      # m, RANSAC inlier distance to the plane
+  plane_depth_noise: 0.0    # 1/m, depth noise sigma(z) = this z^2 (Kinect: 1.425e-3); the band widens to 3 sigma(z) beyond plane_distance; 0: off
   plane_iterations: 200     # iterations, RANSAC per plane
   plane_min_points: 500     # points, a smaller plane is kept and stops the removal
   plane_contact_height: 0.005  # m, plane inliers farther than this from it that touch a kept point stay (object bases); >= plane_distance: off

@@ -82,7 +82,8 @@ std::vector<std::uint8_t> optional_filters(const FeaturesConfig& config,
   out.ms.outliers = ms_since(t);
   if (config.plane_removal) {
     const std::vector<std::uint8_t> keep_before = keep;
-    const features::PlaneBand band{static_cast<float>(config.plane_distance), 0.0f};
+    const features::PlaneBand band{static_cast<float>(config.plane_distance),
+                                   static_cast<float>(config.plane_depth_noise)};
     const auto planes = features::remove_planes(grid.points, keep, config.plane_count, band,
                                                 config.plane_iterations, config.plane_min_points,
                                                 out.counts.plane_points_removed);

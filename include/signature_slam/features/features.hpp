@@ -6,12 +6,14 @@
 //     depth) and +-inf coordinates are both dropped, never propagated;
 //  2. voxel grid: one point per occupied voxel of edge `leaf`, at the centroid of its raw points,
 //     with their mean colour (same grid, same order as pcl::VoxelGrid);
-//  3. statistical outlier removal (optional, pcl::StatisticalOutlierRemoval);
-//  4. removal of up to `plane_count` dominant planes (optional, RANSAC, pcl::SACSegmentation with
-//     its fixed internal seed, so deterministic; the floor, walls, a table top), except the
-//     inliers higher than `plane_contact_height` above their plane that touch (within 1.5 leaves)
-//     a point no plane took that stands more than 2 `plane_distance` off the planes: the bottom
-//     of an object standing on the plane;
+//  3. statistical outlier removal (optional, the arithmetic of pcl::StatisticalOutlierRemoval);
+//  4. removal of up to `plane_count` dominant planes (optional, RANSAC with a fixed seed, so
+//     deterministic; the floor, walls, a table top): inliers within `plane_distance` of the
+//     plane, or, with `plane_depth_noise` set (off by default), within 3 sigma(z) of the sensor's
+//     depth noise where that is wider (far walls); except the inliers higher than
+//     `plane_contact_height` above their plane that touch (within 1.5 leaves) a point no plane
+//     took that stands more than twice its band off the planes: the bottom of an object standing
+//     on the plane;
 //  5. one radius search per point (radius `fpfh_radius`, on a uniform grid) shared by
 //  6. surface normals (PCA of the neighbours within `normal_radius`, flipped towards the sensor);
 //     a point with fewer than 3 such neighbours has no normal and is dropped ("isolated");
@@ -77,8 +79,11 @@ struct FeaturesConfig {
   bool plane_removal = true;     // switch, remove dominant planes with RANSAC
   int plane_count = 3;           // planes, at most this many removed, largest first (floor, walls)
   double plane_distance = 0.02;  // m, RANSAC inlier distance to the plane
-  int plane_iterations = 200;    // iterations, RANSAC per plane
-  int plane_min_points = 500;    // points, a smaller plane is kept (and stops the removal)
+  // 1/m, sensor depth noise sigma(z) = plane_depth_noise z^2 (Kinect: 1.425e-3, Khoshelham
+  // 2012); the inlier band widens to 3 sigma(z) where that exceeds plane_distance. 0: off.
+  double plane_depth_noise = 0.0;
+  int plane_iterations = 200;  // iterations, RANSAC per plane
+  int plane_min_points = 500;  // points, a smaller plane is kept (and stops the removal)
   // m, plane inliers farther than this from their plane that touch an object point stay: the
   // bases of objects standing on the table. Mean mOSD ARI / homogeneity (seeds 1-4,
   // BENCHMARKS.md): 0.545 / 0.897 at 5 mm, 0.507 / 0.853 off. >= plane_distance: off.
@@ -96,6 +101,8 @@ struct FeaturesConfig {
     require(outlier_stddev > 0.0, "features/outlier_stddev", "must be > 0");
     require(plane_count >= 0, "features/plane_count", "must be >= 0");
     require(plane_distance > 0.0, "features/plane_distance", "must be > 0");
+    require(plane_depth_noise >= 0.0 && std::isfinite(plane_depth_noise),
+            "features/plane_depth_noise", "must be >= 0 and finite");
     require(plane_iterations >= 1, "features/plane_iterations", "must be >= 1");
     require(plane_min_points >= 3, "features/plane_min_points", "must be >= 3");
     require(plane_contact_height >= 0.0, "features/plane_contact_height", "must be >= 0");
@@ -118,6 +125,7 @@ struct FeaturesConfig {
     v("plane_removal", plane_removal);
     v("plane_count", plane_count);
     v("plane_distance", plane_distance);
+    v("plane_depth_noise", plane_depth_noise);
     v("plane_iterations", plane_iterations);
     v("plane_min_points", plane_min_points);
     v("plane_contact_height", plane_contact_height);

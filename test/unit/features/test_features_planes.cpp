@@ -1,8 +1,10 @@
 // Plane removal and the contacts it gives back (features/stages.hpp, stage 4), on a synthetic
-// table with a box face standing on it, where the expected sets follow from the geometry.
+// table with a box face standing on it, where the expected sets follow from the geometry, and
+// on a far wall with the sensor's depth noise.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "features/stages.hpp"
@@ -102,6 +104,43 @@ TEST(PlaneRemoval, ContactsNeedAKeptNeighbour) {
   EXPECT_EQ(
       features::restore_plane_contacts(points, planes, before, keep, kBand, kMinHeight, kRadius),
       0u);
+}
+
+// The band: plane_distance near the sensor, 3 sigma(z) = 3 * 1.425e-3 z^2 beyond
+// z = sqrt(0.02 / (3 * 1.425e-3)) = 2.163 m.
+TEST(PlaneRemoval, BandWidensWithTheDepthNoise) {
+  const features::PlaneBand band{0.02f, 1.425e-3f};
+  EXPECT_EQ(band.at(1.0f), 0.02f);
+  EXPECT_EQ(band.at(2.16f), 0.02f);
+  EXPECT_NEAR(band.at(4.0f), 3.0f * 1.425e-3f * 16.0f, 1e-7f);
+  EXPECT_EQ(kBand.at(4.0f), 0.02f);
+}
+
+// A wall 4 m in front of the sensor, 2 m x 2 m every 3 cm, its depths drawn with the sensor's
+// noise sigma = 1.425e-3 * 4^2 = 2.28 cm. A 2 cm band holds P(|N(0, 1)| < 0.877) = 62% of it, so
+// one plane takes well under three quarters and the rest stays behind as a second and third
+// plane; the depth-noise band (3 sigma) holds 99.7%: one plane takes at least 99%.
+TEST(PlaneRemoval, NoisyFarWallIsOnePlane) {
+  std::mt19937 rng(4);
+  const float sigma = 1.425e-3f * 16.0f;
+  std::normal_distribution<float> noise(0.0f, sigma);
+  std::vector<Eigen::Vector3f> wall;
+  for (int i = 0; i < 67; ++i) {
+    for (int j = 0; j < 67; ++j) {
+      wall.emplace_back(-1.0f + 0.03f * static_cast<float>(i),
+                        -1.0f + 0.03f * static_cast<float>(j), 4.0f + noise(rng));
+    }
+  }
+  features::PointsF points(static_cast<Eigen::Index>(wall.size()), 3);
+  for (std::size_t p = 0; p < wall.size(); ++p) points.row(static_cast<Eigen::Index>(p)) = wall[p];
+  const auto taken = [&](const features::PlaneBand& band) {
+    std::vector<std::uint8_t> keep(wall.size(), 1);
+    std::size_t removed = 0;
+    features::remove_planes(points, keep, 1, band, 200, 500, removed);
+    return static_cast<double>(removed) / static_cast<double>(wall.size());
+  };
+  EXPECT_LT(taken(kBand), 0.75);
+  EXPECT_GT(taken(features::PlaneBand{0.02f, 1.425e-3f}), 0.99);
 }
 
 }  // namespace
