@@ -1,11 +1,14 @@
 // EKF-SLAM cost: one prediction, one measurement update and one frame (prediction + 10 updates)
 // against the number of landmarks in the state. Target: <= 2 ms per measurement at 500
-// landmarks. The invariant error makes the prediction O(n^2) too: its rotation noise reaches
-// every landmark.
+// landmarks. BM_EkfUpdate also copies a matrix of the joint covariance's size after each update
+// (outside the timed part): update_per_copy, the update's time over that copy's, is the update's
+// distance from the memory limit of one pass over the covariance (target <= 1.1). The invariant
+// error makes the prediction O(n^2) too: its rotation noise reaches every landmark.
 #include <benchmark/benchmark.h>
 
 #include <random>
 
+#include "signature_slam/common/stopwatch.hpp"
 #include "signature_slam/ekf/ekf.hpp"
 #include "signature_slam/ekf/ekf_models.hpp"
 
@@ -45,13 +48,27 @@ EkfSlam filled_filter(int n) {
 void BM_EkfUpdate(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   EkfSlam ekf = filled_filter(n);
+  const Eigen::Index dim = static_cast<Eigen::Index>(ekf.state_dimension());
+  const Eigen::MatrixXd source = Eigen::MatrixXd::Random(dim, dim);
+  Eigen::MatrixXd copy(dim, dim);
+  double update_ms = 0.0, copy_ms = 0.0;
   std::uint64_t id = 0;
   for (auto _ : state) {
+    const Stopwatch update;
     const EkfFrameResult r = ekf.update(n, {measurement_of(ekf, id)});
     benchmark::DoNotOptimize(r.outcomes.data());
+    update_ms += update.ms();
     id = (id + 7) % static_cast<std::uint64_t>(n);
+    state.PauseTiming();
+    const Stopwatch copying;
+    copy = source;
+    benchmark::DoNotOptimize(copy.data());
+    copy_ms += copying.ms();
+    state.ResumeTiming();
   }
-  state.counters["state_dim"] = static_cast<double>(ekf.state_dimension());
+  state.counters["state_dim"] = static_cast<double>(dim);
+  state.counters["copy_ms"] = copy_ms / static_cast<double>(state.iterations());
+  state.counters["update_per_copy"] = update_ms / copy_ms;
 }
 BENCHMARK(BM_EkfUpdate)->Arg(100)->Arg(500)->Arg(1000)->Unit(benchmark::kMillisecond);
 
