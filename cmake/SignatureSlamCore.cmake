@@ -1,10 +1,12 @@
 # The ROS-free libraries, one folder per module in src/ and include/signature_slam/:
 #  - signature_slam_core: what a user links to do SLAM (common, io, features, sampler, matching,
 #    ekf, pipeline, display). Public headers need only Eigen; PCL, SQLite, yaml-cpp, libpng stay
-#    private (PCL headers only in features/filters.cpp and io/pcd_io.cpp).
+#    private (PCL headers only in io/pcd_io.cpp).
 #  - signature_slam_sim: the simulated Kinect sequences (sim).
-#  - signature_slam_eval: metrics, association scoring, scene evaluation and the PCL reference
-#    chain of the tests (eval).
+#  - signature_slam_eval: metrics, association scoring and scene evaluation (eval), no PCL.
+# The PCL reference chain that tests and benchmarks compare the features with
+# (src/eval/pcl_reference.cpp, the one heavy PCL template unit) is built with the tests only
+# (cmake/SignatureSlamTests.cmake), so the node and the tools never wait for it.
 # Private headers stay in src/<module>/; the libraries and the tests include them as
 # "<module>/<name>.hpp" through signature_slam_private.
 
@@ -60,7 +62,6 @@ set(SIGNATURE_SLAM_SIM_SOURCES
 set(SIGNATURE_SLAM_EVAL_SOURCES
   src/eval/association_evaluation.cpp
   src/eval/clustering_metrics.cpp
-  src/eval/pcl_reference.cpp
   src/eval/scene_evaluation.cpp
   src/eval/trajectory_alignment.cpp
   src/eval/trajectory_metrics.cpp)
@@ -75,7 +76,7 @@ target_link_libraries(signature_slam_core
 add_library(signature_slam_sim SHARED ${SIGNATURE_SLAM_SIM_SOURCES})
 target_link_libraries(signature_slam_sim PUBLIC signature_slam_core)
 add_library(signature_slam_eval SHARED ${SIGNATURE_SLAM_EVAL_SOURCES})
-target_link_libraries(signature_slam_eval PUBLIC signature_slam_core PRIVATE ${PCL_LIBRARIES})
+target_link_libraries(signature_slam_eval PUBLIC signature_slam_core)
 
 foreach(lib core sim eval)
   set(target signature_slam_${lib})

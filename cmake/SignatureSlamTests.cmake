@@ -12,6 +12,16 @@ target_compile_definitions(signature_slam_test_common INTERFACE
   SIGNATURE_SLAM_SOURCE_DIR="${SIGNATURE_SLAM_REPO_ROOT}"
   SIGNATURE_SLAM_FIXTURE_DIR="${SIGNATURE_SLAM_REPO_ROOT}/data/fixtures")
 
+# pcl::VoxelGrid, StatisticalOutlierRemoval, SACSegmentation, NormalEstimation and
+# FPFHEstimation on our types: the peer the features are checked and timed against.
+add_library(signature_slam_pcl_reference STATIC ${PROJECT_SOURCE_DIR}/src/eval/pcl_reference.cpp)
+signature_slam_strict(signature_slam_pcl_reference)
+set_target_properties(signature_slam_pcl_reference PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(signature_slam_pcl_reference SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(signature_slam_pcl_reference PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(signature_slam_pcl_reference PUBLIC signature_slam_core signature_slam_private
+                      PRIVATE ${PCL_LIBRARIES})
+
 # signature_slam_unit_test(<module>/test_<name> [libraries...])
 function(signature_slam_unit_test path)
   set(source ${PROJECT_SOURCE_DIR}/test/unit/${path}.cpp)
@@ -44,7 +54,7 @@ signature_slam_unit_test(eval/test_trajectory_metrics_real signature_slam_eval)
 signature_slam_unit_test(features/test_features)
 signature_slam_unit_test(features/test_features_bad_input)
 signature_slam_unit_test(features/test_features_data)
-signature_slam_unit_test(features/test_features_pcl signature_slam_eval)
+signature_slam_unit_test(features/test_features_pcl signature_slam_pcl_reference)
 signature_slam_unit_test(features/test_features_planes)
 signature_slam_unit_test(io/test_depth_image)
 signature_slam_unit_test(io/test_image_io)
@@ -74,10 +84,9 @@ if(SIGNATURE_SLAM_BENCHMARKS)
                           benchmark::benchmark ${ARGN})
   endfunction()
   signature_slam_benchmark(bench_ekf)
-  signature_slam_benchmark(bench_features signature_slam_eval signature_slam_private)
+  signature_slam_benchmark(bench_features signature_slam_pcl_reference)
   signature_slam_benchmark(bench_map)
-  signature_slam_benchmark(bench_pipeline signature_slam_eval signature_slam_sim
-                           signature_slam_private)
+  signature_slam_benchmark(bench_pipeline signature_slam_pcl_reference signature_slam_sim)
   signature_slam_benchmark(bench_sampler)
   signature_slam_benchmark(bench_simulator signature_slam_sim)
 endif()
