@@ -73,14 +73,16 @@ std::vector<std::uint8_t> optional_filters(const FeaturesConfig& config,
   out.ms.outliers = stage.lap();
   if (config.plane_removal) {
     const std::vector<std::uint8_t> keep_before = keep;
-    const auto planes = features::remove_planes(
-        grid.points, keep, config.plane_count, config.plane_distance, config.plane_iterations,
-        config.plane_min_points, out.counts.plane_points_removed);
+    const features::PlaneBand band{static_cast<float>(config.plane_distance),
+                                   static_cast<float>(config.plane_depth_noise)};
+    const auto planes = features::remove_planes(grid.points, keep, config.plane_count, band,
+                                                config.plane_iterations, config.plane_min_points,
+                                                out.counts.plane_points_removed);
     out.counts.planes_removed = planes.size();
     if (config.plane_contact_height < config.plane_distance) {
       out.counts.plane_contacts_kept = features::restore_plane_contacts(
-          grid.points, planes, keep_before, keep, config.plane_distance,
-          config.plane_contact_height, kContactLeaves * config.leaf);
+          grid.points, planes, keep_before, keep, band, config.plane_contact_height,
+          kContactLeaves * config.leaf);
       out.counts.plane_points_removed -= out.counts.plane_contacts_kept;
     }
   }
@@ -129,16 +131,13 @@ FeatureResult FeatureExtractor::extract(const RawCloud& cloud,
     out.ms.total = total.ms();
     return std::move(out);
   };
-  const auto in_range =
-      features::crop(cloud, config_.min_depth, config_.max_depth, out.counts.finite_points);
-  out.counts.in_range_points = in_range.size();
-  out.ms.crop = stage.lap();
-  if (in_range.empty()) return finish("no finite point within the depth range");
-
-  const features::VoxelGrid grid =
-      features::voxel_downsample(cloud, in_range, config_.leaf, config_.threads);
+  const features::VoxelGrid grid = features::voxel_downsample(
+      cloud, config_.min_depth, config_.max_depth, config_.leaf, config_.threads);
+  out.counts.finite_points = grid.finite;
+  out.counts.in_range_points = grid.in_range;
   out.counts.voxels = static_cast<std::size_t>(grid.points.rows());
   out.ms.voxel = stage.lap();
+  if (grid.in_range == 0) return finish("no finite point within the depth range");
   const Kept kept = compact(grid, optional_filters(config_, grid, out, stage));
   const features::PointGrid search(kept.points, static_cast<float>(config_.fpfh_radius));
   const features::Neighbourhoods nb =

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -17,22 +18,22 @@ using PointsF = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;
 using Fpfh = Eigen::Matrix<float, Eigen::Dynamic, 33, Eigen::RowMajor>;
 constexpr int kFpfhBins = 11;  // bins per FPFH sub-histogram (PCL's FPFHSignature33)
 
-/// Indices of the raw points with finite coordinates and sensor depth z in [min_depth, max_depth].
-/// `finite` receives the number of finite points.
-std::vector<std::uint32_t> crop(const RawCloud& cloud, double min_depth, double max_depth,
-                                std::size_t& finite);
-
 struct VoxelGrid {
   PointsF points;                    // m, sensor frame, centroid of each occupied voxel
   std::vector<std::uint8_t> rgb;     // 0-255, mean colour, 3 per voxel (empty without colour)
-  std::vector<std::int32_t> of_raw;  // per raw point: its voxel, -1 if not in `indices`
+  std::vector<std::int32_t> of_raw;  // per raw point: its voxel, -1 if cropped or not finite
+  std::size_t finite = 0;            // raw points with three finite coordinates
+  std::size_t in_range = 0;          // finite points with sensor depth z in [min_depth, max_depth]
 };
 
-/// One point per occupied voxel of edge `leaf` (m) of the raw points `indices`, in the order of
-/// pcl::VoxelGrid: voxels sorted by (i - i_min) + nx ((j - j_min) + ny (k - k_min)). The result
-/// does not depend on `threads`.
-VoxelGrid voxel_downsample(const RawCloud& cloud, const std::vector<std::uint32_t>& indices,
-                           double leaf, int threads = 1);
+/// Stages 1-2 in one pass over the raw cloud: of the points with finite coordinates and sensor
+/// depth z in [min_depth, max_depth] (m), one point per occupied voxel of edge `leaf` (m), in
+/// the order of pcl::VoxelGrid: voxels sorted by (i - i_min) + nx ((j - j_min) + ny (k - k_min)),
+/// (i, j, k) = floor(p / leaf) in float arithmetic. The result does not depend on `threads`.
+/// Throws std::invalid_argument when a point lies 2^30 leaves or more from the sensor or the
+/// extent has more than 4e18 cells (voxel index overflow).
+VoxelGrid voxel_downsample(const RawCloud& cloud, double min_depth, double max_depth, double leaf,
+                           int threads = 1);
 
 /// Statistical outlier removal (pcl::StatisticalOutlierRemoval, mean distance to `mean_k`
 /// neighbours beyond mean + stddev * sigma) among the points with keep[p]; clears their keep.
@@ -40,24 +41,33 @@ VoxelGrid voxel_downsample(const RawCloud& cloud, const std::vector<std::uint32_
 std::size_t remove_outliers(const PointsF& points, std::vector<std::uint8_t>& keep, int mean_k,
                             double stddev);
 
-/// Removes up to `count` dominant planes, largest first, among the points with keep[p]
-/// (pcl::SACSegmentation, RANSAC, its fixed seed): inliers within `distance` (m); stops at a plane
-/// of fewer than `min_points` inliers. Returns the planes removed, as (n, d) with |n| = 1 and
-/// n . p + d the signed distance (m) of p; `removed` gets their points.
+/// The inlier band of a plane around a point at sensor depth z: `distance` (m), widened to
+/// 3 sigma(z) where the sensor's depth noise sigma(z) = noise z^2 (noise in 1/m) exceeds it.
+struct PlaneBand {
+  float distance = 0.02f;  // m
+  float noise = 0.0f;      // 1/m
+  float at(float z) const { return std::max(distance, 3.0f * noise * z * z); }
+};
+
+/// Removes up to `count` dominant planes, largest first, among the points with keep[p]: RANSAC
+/// (its fixed seed, hypotheses scored on a fixed-size sample of the points, at most `iterations`)
+/// with inliers within `band` of the plane, then least-squares refits, as pcl::SACSegmentation;
+/// stops at a plane of fewer than `min_points` inliers. Returns the planes removed, as (n, d)
+/// with |n| = 1 and n . p + d the signed distance (m) of p; `removed` gets their points.
 std::vector<Eigen::Vector4f> remove_planes(const PointsF& points, std::vector<std::uint8_t>& keep,
-                                           int count, double distance, int iterations,
+                                           int count, const PlaneBand& band, int iterations,
                                            int min_points, std::size_t& removed);
 
 /// Gives back the plane points that touch an object (features.hpp, stage 4): a point that
 /// remove_planes took (keep_before set, keep cleared) is kept again when it lies farther than
 /// `min_height` (m) from every plane of `planes` and within `radius` (m) of a point that no plane
-/// took and that stands more than 2 `distance` (m, the inlier distance remove_planes used) off
-/// every plane: an object, not the noise of a far plane. One pass: a point given back does not
-/// give back others. Returns the number of points given back.
+/// took and that stands more than twice its `band` (the band remove_planes used) off every plane:
+/// an object, not the noise of a far plane. One pass: a point given back does not give back
+/// others. Returns the number of points given back.
 std::size_t restore_plane_contacts(const PointsF& points,
                                    const std::vector<Eigen::Vector4f>& planes,
                                    const std::vector<std::uint8_t>& keep_before,
-                                   std::vector<std::uint8_t>& keep, double distance,
+                                   std::vector<std::uint8_t>& keep, const PlaneBand& band,
                                    double min_height, double radius);
 
 /// Radius neighbourhoods: the neighbours of point p (itself included, at distance 0) are

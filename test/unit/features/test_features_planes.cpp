@@ -1,8 +1,10 @@
 // Plane removal and the contacts it gives back (features/stages.hpp, stage 4), on a synthetic
-// table with a box face standing on it, where the expected sets follow from the geometry.
+// table with a box face standing on it, where the expected sets follow from the geometry, and
+// on a far wall with the sensor's depth noise.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "features/stages.hpp"
@@ -10,7 +12,8 @@
 namespace signature_slam {
 namespace {
 
-constexpr double kDistance = 0.02;    // m, RANSAC inlier distance
+constexpr double kDistance = 0.02;  // m, RANSAC inlier distance
+const features::PlaneBand kBand{static_cast<float>(kDistance), 0.0f};
 constexpr double kMinHeight = 0.005;  // m, contact height
 constexpr double kRadius = 0.045;     // m, contact radius (1.5 leaves of 3 cm)
 
@@ -48,7 +51,7 @@ TEST(PlaneRemoval, FindsTheTableAndReturnsItsModel) {
   const features::PointsF points = scene.matrix();
   std::vector<std::uint8_t> keep(points.rows(), 1);
   std::size_t removed = 0;
-  const auto planes = features::remove_planes(points, keep, 3, kDistance, 200, 500, removed);
+  const auto planes = features::remove_planes(points, keep, 3, kBand, 200, 500, removed);
   // The table and the face's three rows at most 2 cm high are one plane; what is left (35 face
   // points) is fewer than 500, so the removal stops there.
   ASSERT_EQ(planes.size(), 1u);
@@ -73,10 +76,10 @@ TEST(PlaneRemoval, ContactsOfKeptPointsComeBack) {
   const std::vector<std::uint8_t> before(points.rows(), 1);
   std::vector<std::uint8_t> keep = before;
   std::size_t removed = 0;
-  const auto planes = features::remove_planes(points, keep, 1, kDistance, 200, 500, removed);
+  const auto planes = features::remove_planes(points, keep, 1, kBand, 200, 500, removed);
   ASSERT_EQ(planes.size(), 1u);
-  const std::size_t restored = features::restore_plane_contacts(points, planes, before, keep,
-                                                                kDistance, kMinHeight, kRadius);
+  const std::size_t restored =
+      features::restore_plane_contacts(points, planes, before, keep, kBand, kMinHeight, kRadius);
   EXPECT_EQ(restored, 2u * 7u);
   for (std::size_t p = 0; p < scene.first_face; ++p) EXPECT_EQ(keep[p], 0) << "table point " << p;
   for (std::size_t row = 0; row < scene.face_z.size(); ++row) {
@@ -96,11 +99,48 @@ TEST(PlaneRemoval, ContactsNeedAKeptNeighbour) {
   for (std::size_t p = scene.first_face + 4 * 7; p < before.size(); ++p) before[p] = 0;
   std::vector<std::uint8_t> keep = before;
   std::size_t removed = 0;
-  const auto planes = features::remove_planes(points, keep, 1, kDistance, 200, 500, removed);
+  const auto planes = features::remove_planes(points, keep, 1, kBand, 200, 500, removed);
   ASSERT_EQ(planes.size(), 1u);
-  EXPECT_EQ(features::restore_plane_contacts(points, planes, before, keep, kDistance, kMinHeight,
-                                             kRadius),
-            0u);
+  EXPECT_EQ(
+      features::restore_plane_contacts(points, planes, before, keep, kBand, kMinHeight, kRadius),
+      0u);
+}
+
+// The band: plane_distance near the sensor, 3 sigma(z) = 3 * 1.425e-3 z^2 beyond
+// z = sqrt(0.02 / (3 * 1.425e-3)) = 2.163 m.
+TEST(PlaneRemoval, BandWidensWithTheDepthNoise) {
+  const features::PlaneBand band{0.02f, 1.425e-3f};
+  EXPECT_EQ(band.at(1.0f), 0.02f);
+  EXPECT_EQ(band.at(2.16f), 0.02f);
+  EXPECT_NEAR(band.at(4.0f), 3.0f * 1.425e-3f * 16.0f, 1e-7f);
+  EXPECT_EQ(kBand.at(4.0f), 0.02f);
+}
+
+// A wall 4 m in front of the sensor, 2 m x 2 m every 3 cm, its depths drawn with the sensor's
+// noise sigma = 1.425e-3 * 4^2 = 2.28 cm. A 2 cm band holds P(|N(0, 1)| < 0.877) = 62% of it, so
+// one plane takes well under three quarters and the rest stays behind as a second and third
+// plane; the depth-noise band (3 sigma) holds 99.7%: one plane takes at least 99%.
+TEST(PlaneRemoval, NoisyFarWallIsOnePlane) {
+  std::mt19937 rng(4);
+  const float sigma = 1.425e-3f * 16.0f;
+  std::normal_distribution<float> noise(0.0f, sigma);
+  std::vector<Eigen::Vector3f> wall;
+  for (int i = 0; i < 67; ++i) {
+    for (int j = 0; j < 67; ++j) {
+      wall.emplace_back(-1.0f + 0.03f * static_cast<float>(i),
+                        -1.0f + 0.03f * static_cast<float>(j), 4.0f + noise(rng));
+    }
+  }
+  features::PointsF points(static_cast<Eigen::Index>(wall.size()), 3);
+  for (std::size_t p = 0; p < wall.size(); ++p) points.row(static_cast<Eigen::Index>(p)) = wall[p];
+  const auto taken = [&](const features::PlaneBand& band) {
+    std::vector<std::uint8_t> keep(wall.size(), 1);
+    std::size_t removed = 0;
+    features::remove_planes(points, keep, 1, band, 200, 500, removed);
+    return static_cast<double>(removed) / static_cast<double>(wall.size());
+  };
+  EXPECT_LT(taken(kBand), 0.75);
+  EXPECT_GT(taken(features::PlaneBand{0.02f, 1.425e-3f}), 0.99);
 }
 
 }  // namespace
