@@ -23,7 +23,10 @@ simulator:
   waypoints: []               # m, x0 y0 x1 y1 ... of a closed loop in the map frame; [] = the default loop
   laps: 3                     # times the loop is driven (each lap revisits the same poses)
   frames_per_lap: 200         # frames, evenly spaced along the loop
-  frame_rate: 10.0            # Hz, frame i is stamped i / frame_rate
+  frame_rate: 10.0            # Hz, frame i is stamped start_time + i / frame_rate
+  start_phase: 0.0            # fraction of the loop in [0, 1) where the first frame is (a later session starts elsewhere)
+  start_time: 0.0             # s, >= 0, stamp of the first frame
+  odometry_start: map         # name: "map" (odom coincides with the map at the first frame) or "identity" (a robot switched on anew)
   # Camera: a Kinect; intrinsics are given at 640x480 and scaled to width x height
   width: 640                  # px, image width
   height: 480                 # px, image height

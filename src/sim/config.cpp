@@ -63,6 +63,12 @@ void validate_path(const SimulatorConfig& c) {
   require(c.laps >= 1, kPrefix + "laps", "must be >= 1");
   require(c.frames_per_lap >= 1, kPrefix + "frames_per_lap", "must be >= 1");
   positive(c.frame_rate, "frame_rate");
+  require(std::isfinite(c.start_phase) && c.start_phase >= 0.0 && c.start_phase < 1.0,
+          kPrefix + "start_phase", "must be in [0, 1)");
+  non_negative(c.start_time, "start_time");
+  require(c.start_time < 9e9, kPrefix + "start_time", "must be < 9e9 s (stamps in int64 ns)");
+  require(c.odometry_start == "map" || c.odometry_start == "identity", kPrefix + "odometry_start",
+          "must be map or identity, got '" + c.odometry_start + "'");
 }
 
 void validate_camera(const SimulatorConfig& c) {

@@ -32,7 +32,8 @@ Simulator::Simulator(const SimulatorConfig& cfg, Rng& rng)
       path_(build_path(cfg_, build_rooms(cfg_))),
       scene_(build_scene(cfg_, path_, rng_)),
       camera_(cfg_),
-      odometry_(cfg_, ground_truth(0)),
+      odometry_(cfg_,
+                cfg_.odometry_start == "map" ? ground_truth(0) : Eigen::Isometry3d::Identity()),
       T_base_camera_(kinect_mounting(cfg_)) {}
 
 std::size_t Simulator::frame_count() const {
@@ -41,7 +42,8 @@ std::size_t Simulator::frame_count() const {
 
 Eigen::Isometry3d Simulator::ground_truth(std::size_t index) const {
   const auto per_lap = static_cast<std::size_t>(cfg_.frames_per_lap);
-  const double fraction = static_cast<double>(index % per_lap) / static_cast<double>(per_lap);
+  const double fraction =
+      cfg_.start_phase + static_cast<double>(index % per_lap) / static_cast<double>(per_lap);
   return path_.pose_at(fraction * path_.length());
 }
 
@@ -51,7 +53,8 @@ bool Simulator::next(SimulatedFrame& frame) {
   frame.index = i;
   frame.lap = static_cast<int>(i / static_cast<std::size_t>(cfg_.frames_per_lap));
   frame.stamp_ns =
-      static_cast<StampNs>(std::llround(static_cast<double>(i) * 1e9 / cfg_.frame_rate));
+      static_cast<StampNs>(std::llround(cfg_.start_time * 1e9) +
+                           std::llround(static_cast<double>(i) * 1e9 / cfg_.frame_rate));
   frame.T_map_base = ground_truth(i);
   frame.T_odom_base =
       i == 0 ? odometry_.pose()

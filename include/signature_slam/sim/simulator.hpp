@@ -6,9 +6,10 @@
 //   SimulatedFrame frame;
 //   while (sim.next(frame)) { ... frame.cloud, frame.T_map_base, frame.T_odom_base ... }
 //
-// Frames: map (fixed, z up, floor at z = 0), odom (coincides with map at the first frame, then
-// drifts), base (robot, x forward, z up, on the floor), camera (optical: z forward, x right,
-// y down, as the openni driver's camera_rgb_optical_frame).
+// Frames: map (fixed, z up, floor at z = 0), odom (coincides with map at the first frame, or
+// starts at the identity with odometry_start "identity", then drifts), base (robot, x forward, z
+// up, on the floor), camera (optical: z forward, x right, y down, as the openni driver's
+// camera_rgb_optical_frame).
 #pragma once
 
 #include <Eigen/Geometry>
@@ -48,7 +49,13 @@ struct SimulatorConfig {
   std::vector<double> waypoints;  // m, x0 y0 x1 y1 ... of a closed loop; empty = default loop
   int laps = 3;                   // times the loop is driven
   int frames_per_lap = 200;       // frames, evenly spaced along the loop
-  double frame_rate = 10.0;       // Hz, stamps are index / frame_rate
+  double frame_rate = 10.0;       // Hz, stamps are start_time + index / frame_rate
+  // A later session of the same room: it starts elsewhere on the loop and later in time.
+  double start_phase = 0.0;  // fraction of the loop in [0, 1), where the first frame is
+  double start_time = 0.0;   // s, >= 0, stamp of the first frame
+  // name, "map": the odometry frame coincides with the map at the first frame; "identity": the
+  // odometry starts at the identity, as on a robot switched on anew.
+  std::string odometry_start = "map";
 
   // Camera (Kinect defaults; intrinsics are given at 640x480 and scaled to width x height).
   int width = 640;                // px
@@ -96,6 +103,9 @@ struct SimulatorConfig {
     v("laps", laps);
     v("frames_per_lap", frames_per_lap);
     v("frame_rate", frame_rate);
+    v("start_phase", start_phase);
+    v("start_time", start_time);
+    v("odometry_start", odometry_start);
     v("width", width);
     v("height", height);
     v("fx", fx);
@@ -251,10 +261,10 @@ class Odometry {
 };
 
 struct SimulatedFrame {
-  std::size_t index = 0;                                          // frame number from 0
-  int lap = 0;                                                    // from 0
-  StampNs stamp_ns = 0;                                           // ns, index / frame_rate
-  RawCloud cloud;                                                 // camera frame
+  std::size_t index = 0;  // frame number from 0
+  int lap = 0;            // from 0
+  StampNs stamp_ns = 0;   // ns, start_time + index / frame_rate
+  RawCloud cloud;         // camera frame
   Eigen::Isometry3d T_map_base = Eigen::Isometry3d::Identity();   // ground truth
   Eigen::Isometry3d T_odom_base = Eigen::Isometry3d::Identity();  // drifting odometry
 };
@@ -287,7 +297,7 @@ class Simulator {
   const Scene& scene() const { return scene_; }
   const LoopPath& path() const { return path_; }
   const DepthCamera& camera() const { return camera_; }
-  /// The true base pose of frame `index` (laps repeat the same poses).
+  /// The true base pose of frame `index` (laps repeat the same poses; frame 0 at start_phase).
   Eigen::Isometry3d ground_truth(std::size_t index) const;
   /// The Kinect's extrinsics: camera_height above the base, pitched down by camera_tilt.
   Eigen::Isometry3d T_base_camera() const { return T_base_camera_; }

@@ -79,6 +79,38 @@ TEST(SimulatorSequence, LapsRevisitTheSamePoses) {
   }
 }
 
+TEST(SimulatorSequence, ALaterSessionStartsElsewhereOnTheLoopAndLater) {
+  // start_phase 0.25 of a 6-frame lap: frame i is the default session's pose at phase
+  // 0.25 + i / 6, i.e. on the circle a quarter turn (pi / 2 of polar angle) further on. Stamps
+  // start at start_time; with odometry_start "identity" the odometry starts at the identity and
+  // then moves by the true increments plus noise (zero noise here: exactly the true motion
+  // relative to the first pose).
+  SimulatorConfig cfg = small("one_room", 8, 6);
+  cfg.odom_translation_noise = cfg.odom_rotation_noise = cfg.odom_rotation_per_metre = 0.0;
+  SimulatorConfig later = cfg;
+  later.start_phase = 0.25;
+  later.start_time = 100.0;
+  later.odometry_start = "identity";
+  Rng rng(1), rng_later(1);
+  const Simulator sim(cfg, rng), sim_later(later, rng_later);
+  const auto frames = run_all(later, 1);
+  ASSERT_EQ(frames.size(), 12u);
+  const Eigen::Vector2d centre(cfg.room_length / 2, cfg.room_width / 2);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    EXPECT_EQ(frames[i].stamp_ns, 100'000'000'000 + static_cast<StampNs>(i) * 100000000);
+    const Eigen::Vector2d rel = frames[i].T_map_base.translation().head<2>() - centre;
+    const double polar = M_PI / 2 + 2 * M_PI * static_cast<double>(i % 6) / 6;
+    EXPECT_NEAR(std::remainder(std::atan2(rel.y(), rel.x()) - polar, 2 * M_PI), 0.0, 1e-9);
+    const Eigen::Isometry3d relative = frames[0].T_map_base.inverse() * frames[i].T_map_base;
+    EXPECT_TRUE(frames[i].T_odom_base.isApprox(relative, 1e-9)) << "frame " << i;
+  }
+  EXPECT_TRUE(frames[0].T_odom_base.isApprox(Eigen::Isometry3d::Identity()));
+  // The same room: the scene is drawn before any frame, from the same seed.
+  ASSERT_EQ(sim.scene().objects().size(), sim_later.scene().objects().size());
+  for (std::size_t k = 0; k < sim.scene().objects().size(); ++k) {
+    EXPECT_EQ(sim.scene().objects()[k].centre, sim_later.scene().objects()[k].centre);
+  }
+}
 TEST(SimulatorSequence, WaypointLoopHasConstantSpeedAndPassesItsPoints) {
   // The two_rooms figure-eight: frames are equally spaced in arc length (chords of equal arcs
   // differ only by the curvature, < 1 % at 5 cm steps), the spline passes every waypoint (some
@@ -329,6 +361,9 @@ TEST(SimulatorSequence, BadConfigurationsNameTheField) {
       {"simulator: {door_width: 6}", "simulator/door_width"},
       {"simulator: {frame_rate: 0}", "simulator/frame_rate"},
       {"simulator: {waypoints: 3}", "simulator/waypoints"},
+      {"simulator: {start_phase: 1.0}", "simulator/start_phase"},
+      {"simulator: {start_time: -1}", "simulator/start_time"},
+      {"simulator: {odometry_start: odom}", "simulator/odometry_start"},
   };
   for (const auto& [yaml, expected] : more)
     EXPECT_NE(error_of(yaml).find(expected), std::string::npos)
