@@ -36,8 +36,7 @@ DecisionLayer::DecisionLayer(const DecisionConfig& config, MapStore& map)
   config_.validate();
 }
 
-double DecisionLayer::score(const DivergenceVector& d) const {
-  const DecisionConfig& c = config_;
+double decision_score(const DecisionConfig& c, const DivergenceVector& d) {
   double s = 0.0;
   if (c.use_gaussian_kl) s += c.weight_gaussian_kl * d.gaussian_kl / c.max_gaussian_kl;
   if (c.use_gaussian_w2) s += c.weight_gaussian_w2 * d.gaussian_w2 / c.max_gaussian_w2;
@@ -47,13 +46,20 @@ double DecisionLayer::score(const DivergenceVector& d) const {
   return s;
 }
 
-bool DecisionLayer::passes(const DivergenceVector& d) const {
-  const DecisionConfig& c = config_;
+bool decision_passes(const DecisionConfig& c, const DivergenceVector& d) {
   return (!c.use_gaussian_kl || d.gaussian_kl <= c.max_gaussian_kl) &&
          (!c.use_gaussian_w2 || d.gaussian_w2 <= c.max_gaussian_w2) &&
          (!c.use_exponential_kl || d.exponential_kl <= c.max_exponential_kl) &&
          (!c.use_exponential_h2 || d.exponential_h2 <= c.max_exponential_h2) &&
          (!c.use_categorical_kl || d.categorical_kl <= c.max_categorical_kl);
+}
+
+double DecisionLayer::score(const DivergenceVector& d) const {
+  return decision_score(config_, d);
+}
+
+bool DecisionLayer::passes(const DivergenceVector& d) const {
+  return decision_passes(config_, d);
 }
 
 namespace {
@@ -82,8 +88,9 @@ SignatureView view_of(const ClusterSummary& c) {
 
 // Steps 1-2 for cluster i: its candidates (landmark means within the radius), the lowest-score
 // pair reported for it, and the pairs that pass every enabled threshold.
-std::vector<Landmark> evaluate(const DecisionLayer& layer, MapStore& map, const ClusterSummary& c,
-                               std::size_t i, ClusterDecision& out, std::vector<Pair>& pairs) {
+std::vector<Landmark> evaluate(const DecisionLayer& layer, const MapStore& map,
+                               const ClusterSummary& c, std::size_t i, ClusterDecision& out,
+                               std::vector<Pair>& pairs) {
   const DecisionConfig& cfg = layer.config();
   std::vector<Landmark> near = map.query_box(c.mu, cfg.search_radius);
   near.erase(std::remove_if(near.begin(), near.end(),
@@ -103,8 +110,8 @@ std::vector<Landmark> evaluate(const DecisionLayer& layer, MapStore& map, const 
 
 }  // namespace
 
-std::vector<ClusterDecision> DecisionLayer::process(const std::vector<ClusterSummary>& clusters,
-                                                    StampNs stamp) {
+std::vector<ClusterDecision> DecisionLayer::match(
+    const std::vector<ClusterSummary>& clusters) const {
   int colour_bins = map_.colour_bins();
   for (std::size_t i = 0; i < clusters.size(); ++i) {
     check_cluster(clusters[i], i, colour_bins);
@@ -135,7 +142,6 @@ std::vector<ClusterDecision> DecisionLayer::process(const std::vector<ClusterSum
     cluster_taken[p.cluster] = true;
     landmarks_taken.push_back(lm.id);
     out[p.cluster] = {lm.id, false, p.divergences, p.score, lm.id, candidates[p.cluster].size()};
-    map_.update(merge_observation(lm, clusters[p.cluster], stamp, config_.merge_decay));  // step 4
   }
   for (std::size_t i = 0; i < clusters.size(); ++i) {
     if (cluster_taken[i]) continue;
@@ -145,7 +151,21 @@ std::vector<ClusterDecision> DecisionLayer::process(const std::vector<ClusterSum
       continue;
     }
     out[i].is_new = true;
-    out[i].landmark_id = map_.add(landmark_from_cluster(clusters[i], stamp));
+  }
+  return out;
+}
+
+std::vector<ClusterDecision> DecisionLayer::process(const std::vector<ClusterSummary>& clusters,
+                                                    StampNs stamp) {
+  std::vector<ClusterDecision> out = match(clusters);
+  for (std::size_t i = 0; i < clusters.size(); ++i) {
+    ClusterDecision& d = out[i];
+    if (d.is_new) {
+      d.landmark_id = map_.add(landmark_from_cluster(clusters[i], stamp));
+    } else if (!d.absorbed) {  // step 4
+      map_.update(
+          merge_observation(map_.get(d.landmark_id), clusters[i], stamp, config_.merge_decay));
+    }
   }
   return out;
 }

@@ -118,15 +118,42 @@ double categorical_kl(const Eigen::VectorXd& po, const Eigen::VectorXd& pl) {
   return std::max(0.0, kl);
 }
 
-DivergenceVector divergences(const SignatureView& o, const SignatureView& l, double floor) {
-  DivergenceVector d;
-  d.gaussian_kl = gaussian_kl(o.mean, o.covariance, l.mean, l.covariance, floor);
-  d.gaussian_w2 = std::sqrt(gaussian_w2_squared(o.mean, o.covariance, l.mean, l.covariance, floor));
+namespace {
+
+// The parts of the divergence vector that do not depend on the frame: angle and colour.
+void add_angle_and_colour(const SignatureView& o, const SignatureView& l, DivergenceVector& d) {
   d.exponential_kl = exponential_kl(o.lambda, l.lambda);
   d.exponential_h2 = exponential_hellinger2(o.lambda, l.lambda);
   if (o.colour_probs.size() > 0 || l.colour_probs.size() > 0) {
     d.categorical_kl = categorical_kl(o.colour_probs, l.colour_probs);
   }
+}
+
+}  // namespace
+
+DivergenceVector divergences(const SignatureView& o, const SignatureView& l, double floor) {
+  DivergenceVector d;
+  d.gaussian_kl = gaussian_kl(o.mean, o.covariance, l.mean, l.covariance, floor);
+  d.gaussian_w2 = std::sqrt(gaussian_w2_squared(o.mean, o.covariance, l.mean, l.covariance, floor));
+  add_angle_and_colour(o, l, d);
+  return d;
+}
+
+DivergenceVector signature_divergences(const SignatureView& o, const SignatureView& l,
+                                       bool same_height, double floor) {
+  check_mean(o.mean, "observation");
+  check_mean(l.mean, "landmark");
+  // Eigen's self-adjoint solver returns the eigenvalues in increasing order.
+  const Eigen::Vector3d eo = floored(o.covariance, floor, "observation").e;
+  const Eigen::Vector3d el = floored(l.covariance, floor, "landmark").e;
+  DivergenceVector d;
+  const double kl =
+      0.5 * ((eo.array() / el.array()).sum() - 3.0 + (el.array() / eo.array()).log().sum());
+  d.gaussian_kl = std::max(0.0, kl);
+  double w2 = (eo.cwiseSqrt() - el.cwiseSqrt()).squaredNorm();
+  if (same_height) w2 += std::pow(o.mean.z() - l.mean.z(), 2);
+  d.gaussian_w2 = std::sqrt(w2);
+  add_angle_and_colour(o, l, d);
   return d;
 }
 

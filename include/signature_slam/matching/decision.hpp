@@ -119,6 +119,12 @@ class DecisionLayer {
   /// lambda <= 0, or colour bins differing from the map's); the map is then left unchanged.
   std::vector<ClusterDecision> process(const std::vector<ClusterSummary>& clusters, StampNs stamp);
 
+  /// Steps 1-3 alone, the map left unchanged (localisation-only use): each cluster is matched,
+  /// absorbed, or unmatched (`is_new` true with `landmark_id` 0: no landmark was made). The
+  /// decisions of `process` for the same map and clusters, but for the ids of new landmarks.
+  /// Throws as `process` does.
+  std::vector<ClusterDecision> match(const std::vector<ClusterSummary>& clusters) const;
+
   /// The combined score of a divergence vector under this layer's config.
   double score(const DivergenceVector& d) const;
   /// Whether a divergence vector passes every enabled threshold.
@@ -130,6 +136,11 @@ class DecisionLayer {
   DecisionConfig config_;
   MapStore& map_;
 };
+
+/// The combined score of step 2 under `config`: sum over enabled k of weight_k d_k / max_k.
+double decision_score(const DecisionConfig& config, const DivergenceVector& d);
+/// Whether `d` passes every enabled threshold of `config`.
+bool decision_passes(const DecisionConfig& config, const DivergenceVector& d);
 
 /// The landmark a cluster would become (weight n_points, one observation, seen at `stamp`).
 Landmark landmark_from_cluster(const ClusterSummary& cluster, StampNs stamp);

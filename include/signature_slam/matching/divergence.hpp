@@ -55,4 +55,15 @@ double categorical_kl(const Eigen::VectorXd& po, const Eigen::VectorXd& pl);
 DivergenceVector divergences(const SignatureView& o, const SignatureView& l,
                              double floor = kCovarianceFloor);
 
+/// The divergences of a pair seen in two frames related by an unknown rigid motion (global
+/// relocalisation): colour and angle as in `divergences`; the Gaussian KL and W2 of the shapes
+/// alone, centred and at their best relative rotation, i.e. the least any rigid motion can give.
+/// With eigenvalues o_1 <= o_2 <= o_3 and l_1 <= l_2 <= l_3 (floored) that minimum pairs them in
+/// order (von Neumann's trace inequality):
+///   KL = 1/2 [ sum o_i / l_i - 3 + sum ln(l_i / o_i) ],   W2^2 = sum (sqrt(o_i) - sqrt(l_i))^2.
+/// `same_height` (frames sharing the floor plane: planar poses) adds the squared difference of
+/// the means' heights to W2^2.
+DivergenceVector signature_divergences(const SignatureView& o, const SignatureView& l,
+                                       bool same_height, double floor = kCovarianceFloor);
+
 }  // namespace signature_slam

@@ -385,5 +385,35 @@ TEST(Decision, DefaultYamlListsEveryFieldWithItsDefault) {
   EXPECT_EQ(a.values, b.values);
 }
 
+// match() makes process()'s decisions without touching the map: a match, an absorbed second piece
+// and an unmatched cluster (id 0, no landmark made), the map's landmarks and next id as before.
+TEST(Decision, MatchDecidesAsProcessAndLeavesTheMap) {
+  MapStore map, copy;
+  DecisionLayer layer(DecisionConfig{}, map), twin(DecisionConfig{}, copy);
+  layer.process({cluster(kPlace, kYellow)}, 1);
+  twin.process({cluster(kPlace, kYellow)}, 1);
+  const std::vector<ClusterSummary> frame = {cluster(kPlace + Eigen::Vector3d(0.03, 0, 0), kYellow),
+                                             cluster(kPlace + Eigen::Vector3d(0.01, 0, 0), kYellow),
+                                             cluster(kPlace, kBlue)};
+  const Landmark before = map.get(1);
+  const auto matched = layer.match(frame);
+  const auto processed = twin.process(frame, 2);
+  ASSERT_EQ(matched.size(), 3u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(matched[i].landmark_id, processed[i].landmark_id);
+    EXPECT_EQ(matched[i].absorbed, processed[i].absorbed);
+    EXPECT_EQ(matched[i].score, processed[i].score);
+  }
+  EXPECT_TRUE(matched[0].absorbed);
+  EXPECT_TRUE(matched[2].is_new);
+  EXPECT_EQ(matched[2].landmark_id, 0u);
+  EXPECT_EQ(matched[2].compared_id, processed[2].compared_id);
+  EXPECT_NE(processed[2].landmark_id, 0u);
+  EXPECT_EQ(map.size(), 1u);
+  EXPECT_EQ(map.next_id(), 2u);
+  EXPECT_EQ(map.get(1).mean, before.mean);
+  EXPECT_EQ(map.get(1).observations, before.observations);
+}
+
 }  // namespace
 }  // namespace signature_slam
