@@ -1,6 +1,7 @@
 // EkfSlam: construction, prediction (MODEL.md section 7), accessors and the storage of the joint
 // covariance (its lower triangle only, so that every update keeps it exactly symmetric).
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -97,6 +98,30 @@ void EkfSlam::add_known_landmark(std::uint64_t id, const Eigen::Vector3d& positi
     throw std::invalid_argument(what + "covariance not symmetric positive definite");
   }
   dormant_[id] = {position, covariance};
+}
+
+void EkfSlam::reset_pose(const Eigen::Isometry3d& T_map_base, const Eigen::MatrixXd& covariance) {
+  require_rigid(T_map_base, "EkfSlam::reset_pose: T_map_base");
+  const std::string what = "EkfSlam::reset_pose: covariance ";
+  if (covariance.rows() != pose_dim_ || covariance.cols() != pose_dim_) {
+    throw std::invalid_argument(what + "must be " + std::to_string(pose_dim_) + " x " +
+                                std::to_string(pose_dim_));
+  }
+  const double scale = std::max(1.0, covariance.cwiseAbs().maxCoeff());
+  if (!covariance.allFinite() ||
+      (covariance - covariance.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale ||
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(covariance, Eigen::EigenvaluesOnly)
+              .eigenvalues()
+              .minCoeff() < -1e-12 * scale) {
+    throw std::invalid_argument(what + "must be finite, symmetric and positive semi-definite");
+  }
+  EkfFrameResult ignored;
+  while (!slot_ids_.empty()) evict_slot(slot_ids_.size() - 1, ignored);
+  counters_.evicted -= ignored.evicted.size();  // made dormant by the reset, not by age
+  const Eigen::Vector3d planar = ekf::planar_coordinates(T_map_base);
+  T_map_base_ = model_ == PoseModel::kPlanar ? ekf::planar_pose(planar.x(), planar.y(), planar.z())
+                                             : T_map_base;
+  P_.topLeftCorner(pose_dim_, pose_dim_) = 0.5 * (covariance + covariance.transpose());
 }
 
 Eigen::Vector3d EkfSlam::landmark_position(std::uint64_t id) const {

@@ -163,6 +163,14 @@ class EkfSlam {
   /// non-finite position or covariance that is not symmetric positive definite.
   void add_known_landmark(std::uint64_t id, const Eigen::Vector3d& position,
                           const Eigen::Matrix3d& covariance);
+  /// Moves the robot to `T_map_base` with `covariance` (pose_dim x pose_dim, symmetric positive
+  /// semi-definite) as the covariance of its pose error, in the coordinates of
+  /// error_covariance(): a relocalisation, or a pose given by the user. Every landmark in the
+  /// state first becomes dormant with its estimate and physical marginal covariance, and
+  /// re-enters, physically uncorrelated with the new pose, at its next match. The planar model
+  /// keeps the x, y and yaw of `T_map_base`. Throws std::invalid_argument, nothing changed, for a
+  /// non-rigid transform or a covariance of the wrong size, not finite, not symmetric or not PSD.
+  void reset_pose(const Eigen::Isometry3d& T_map_base, const Eigen::MatrixXd& covariance);
   /// Whether `id` is in the state or dormant.
   bool knows_landmark(std::uint64_t id) const {
     return slots_.count(id) > 0 || dormant_.count(id) > 0;

@@ -155,6 +155,46 @@ LandmarkMeasurement predicted(const EkfSlam& ekf, std::uint64_t id) {
 
 // At the cap the least recently seen landmark leaves; the rest of the joint covariance is kept
 // exactly (the last slot moves into the freed one).
+// A relocalisation moves the robot: the pose and its covariance are the given ones exactly, every
+// landmark leaves the state keeping its estimate and physical covariance, and re-enters at its
+// next match. Bad input throws and changes nothing.
+TEST(EkfSlam, AResetPoseMakesTheLandmarksDormantAndSetsTheCovariance) {
+  for (const char* model : {"planar", "6dof"}) {
+    EkfConfig cfg = reentry_config();
+    cfg.pose_model = model;
+    EkfSlam ekf = test::correlated_filter(cfg);
+    const Eigen::Matrix3d C2 = ekf.landmark_covariance(2);
+    const Eigen::Vector3d m2 = ekf.landmark_position(2);
+    const Eigen::Index p = ekf::pose_dim(ekf.pose_model());
+    const Eigen::MatrixXd bad_size = Eigen::MatrixXd::Identity(p + 1, p + 1);
+    Eigen::MatrixXd indefinite = Eigen::MatrixXd::Identity(p, p);
+    indefinite(0, 0) = -0.01;
+    Eigen::Isometry3d skewed = ekf::planar_pose(1.0, 2.0, 0.3);
+    skewed.linear()(0, 1) += 0.2;
+    const test::Snapshot before(ekf);
+    EXPECT_THROW(ekf.reset_pose(ekf::planar_pose(1, 2, 0.3), bad_size), std::invalid_argument);
+    EXPECT_THROW(ekf.reset_pose(ekf::planar_pose(1, 2, 0.3), indefinite), std::invalid_argument);
+    EXPECT_THROW(ekf.reset_pose(skewed, Eigen::MatrixXd::Identity(p, p)), std::invalid_argument);
+    before.expect_same(ekf);
+
+    Eigen::MatrixXd P = 1e-3 * Eigen::MatrixXd::Identity(p, p);
+    P(0, 1) = P(1, 0) = 4e-4;
+    const Eigen::Isometry3d T = ekf::planar_pose(-3.0, 1.5, 2.5);
+    ekf.reset_pose(T, P);
+    EXPECT_TRUE(ekf.T_map_base().isApprox(T, 1e-12)) << model;
+    EXPECT_EQ(ekf.state_dimension(), p);
+    EXPECT_EQ(ekf.error_covariance(), P);
+    EXPECT_FALSE(ekf.has_landmark(2));
+    EXPECT_TRUE(ekf.knows_landmark(2));
+    // Observed again from the new pose where it is: it re-enters with its estimate and physical
+    // covariance (then updated by the measurement, which can only shrink it).
+    const EkfFrameResult r = ekf.update(3 * kSecond, {precise(2, ekf::observe(T, m2))});
+    EXPECT_EQ(r.outcomes.at(0).status, MeasurementStatus::kReinserted) << model;
+    EXPECT_LT(ekf.landmark_covariance(2).trace(), C2.trace()) << model;
+    EXPECT_LT((ekf.landmark_position(2) - m2).norm(), 1e-9) << model;
+  }
+}
+
 TEST(EkfSlam, CapEvictsTheLeastRecentlySeenAndKeepsTheRest) {
   EkfConfig cfg;
   cfg.max_active_landmarks = 4;
