@@ -35,6 +35,8 @@ set(SIGNATURE_SLAM_CORE_SOURCES
   src/matching/map_load.cpp
   src/matching/map_sqlite.cpp
   src/matching/map_store.cpp
+  src/matching/relocalization.cpp
+  src/matching/relocalization_fit.cpp
   src/pipeline/pipeline.cpp
   src/pipeline/pipeline_config.cpp
   src/pipeline/pose_covariance.cpp

@@ -1,0 +1,125 @@
+// Global relocalisation (docs/model.md section 11): where in a stored map is a set of landmarks
+// seen from an unknown pose? The landmark signatures are the place descriptor.
+//
+//  1. Candidates. Each query landmark is compared with every map landmark by the divergences
+//     that a rigid motion cannot change (signature_divergences: colour, angle, and the shape at
+//     its best rotation; the search-radius gate of the decision layer does not apply). Pairs
+//     passing the decision layer's thresholds are kept, the best `candidates_per_landmark` per
+//     query landmark by score.
+//  2. Hypotheses. Every two candidate pairs (planar) or three (6-DoF) whose query and map
+//     landmarks lie at the same distances from each other (within `distance_tolerance`) give a
+//     rigid transform T_map_query (closed form: the planar rotation of the baseline, or Horn's
+//     least squares for three points).
+//  3. Matches under a hypothesis. Each query landmark is moved into the map frame and matched
+//     with the map landmarks within the decision layer's search radius by its full divergences
+//     and gates (the decision layer's own test, greedy one-to-one by score). The transform is
+//     refitted to its matches (weighted least squares) and the matches are made again.
+//  4. Acceptance. The best hypothesis (most matches, then lowest summed score) is accepted only
+//     if it explains at least `min_matches` query landmarks and `min_match_share` of them, and
+//     no distinct hypothesis (one that moves some query landmark more than `distinct_distance`
+//     away) explains `ambiguity_margin` fewer or more: a symmetric layout is refused.
+//  5. Covariance. The information of the matches, sum J_i^T C_i^-1 J_i, with C_i the two
+//     positions' covariances and J_i the derivative of the moved query position with respect
+//     to the pose error (the EKF's right-invariant error, ekf_models.hpp), inverted. The pose is
+//     accepted only if it is that precise: at a reference point of the query frame (the robot),
+//     position std <= max_position_std and heading std <= max_heading_std. Matches crowded
+//     together fix the position but not the heading; the search then waits for more.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "signature_slam/common/config.hpp"
+#include "signature_slam/ekf/ekf.hpp"
+#include "signature_slam/matching/decision.hpp"
+#include "signature_slam/matching/landmark.hpp"
+
+namespace signature_slam {
+
+struct RelocalizationConfig {
+  static constexpr const char* kSection = "relocalization";
+  int min_matches = 3;              // landmarks, >= 3: matches a transform must explain
+  double min_match_share = 0.5;     // fraction in (0, 1]: of the query landmarks it must explain
+  int candidates_per_landmark = 5;  // landmarks, >= 1: map candidates kept per query landmark
+  // m, > 0: pairwise distances of query and map landmarks may differ by this much (a partly seen
+  // object's mean moves with the view by up to half its size).
+  double distance_tolerance = 0.3;
+  // matches, >= 1: how many more matches the best transform needs than any distinct one.
+  int ambiguity_margin = 1;
+  double distinct_distance = 0.5;  // m, > 0: transforms moving a query landmark this far apart
+  // Precision a pose needs to be accepted (at the robot): a filter started further off gates the
+  // matches that would correct it.
+  double max_position_std = 0.05;  // m, > 0, largest std of the position
+  double max_heading_std = 0.025;  // rad, > 0, largest std of the heading (about 1.4 degrees)
+  // s, > 0: while relocalising, the landmarks seen this recently (placed by odometry) are the
+  // query; older ones have drifted too far.
+  double window_s = 10.0;
+  // frames, >= 1: tracking is lost (and the search starts again) after this many frames in a row
+  // whose associations all failed.
+  int lost_after_frames = 5;
+
+  void validate() const;
+  template <class V>
+  void visit(V&& v) {
+    v("min_matches", min_matches);
+    v("min_match_share", min_match_share);
+    v("candidates_per_landmark", candidates_per_landmark);
+    v("distance_tolerance", distance_tolerance);
+    v("ambiguity_margin", ambiguity_margin);
+    v("distinct_distance", distinct_distance);
+    v("max_position_std", max_position_std);
+    v("max_heading_std", max_heading_std);
+    v("window_s", window_s);
+    v("lost_after_frames", lost_after_frames);
+  }
+};
+
+/// A landmark of the query set, in the query frame, with the uncertainty of its position.
+struct QueryLandmark {
+  Landmark landmark;                                              // signature, query frame
+  Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();  // m^2, of landmark.mean
+};
+
+struct RelocalizationResult {
+  bool found = false;
+  Eigen::Isometry3d T_map_query = Eigen::Isometry3d::Identity();
+  // Covariance of the right-invariant error of T_map_query (T = Exp(xi) T^), pose_dim x pose_dim:
+  // planar (rho_x, rho_y, phi), 6dof (rho, phi), as EkfSlam keeps it.
+  Eigen::MatrixXd covariance;
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> matches;  // (query id, map id)
+  std::size_t query = 0;                                         // query landmarks searched
+  std::size_t candidates = 0;                                    // signature candidate pairs
+  std::size_t hypotheses = 0;                                    // transforms evaluated
+  std::size_t rival_matches = 0;  // matches of the best distinct rival hypothesis
+  double position_std = 0.0;      // m, largest position std at the reference point
+  double heading_std = 0.0;       // rad, largest heading std
+  std::string message;  // what was found, or why nothing was (empty map, too few matches, ...)
+};
+
+class Relocalizer {
+ public:
+  /// Validates both configs (ConfigError naming the field).
+  Relocalizer(const RelocalizationConfig& config, const DecisionConfig& decision, PoseModel model);
+
+  /// Searches `map` (landmarks in the map frame, each position with covariance
+  /// `map_position_variance` I, m^2) for the transform that places `query`. The precision is
+  /// judged at `reference` (query frame, m; the robot's position), by default the centroid of
+  /// the matched query landmarks.
+  RelocalizationResult search(const std::vector<QueryLandmark>& query,
+                              const std::vector<Landmark>& map, double map_position_variance,
+                              const std::optional<Eigen::Vector3d>& reference = {}) const;
+
+  const RelocalizationConfig& config() const { return config_; }
+
+ private:
+  RelocalizationConfig config_;
+  DecisionConfig decision_;
+  PoseModel model_;
+};
+
+}  // namespace signature_slam
