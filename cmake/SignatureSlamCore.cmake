@@ -39,6 +39,7 @@ set(SIGNATURE_SLAM_CORE_SOURCES
   src/matching/relocalization_fit.cpp
   src/pipeline/pipeline.cpp
   src/pipeline/pipeline_config.cpp
+  src/pipeline/pipeline_relocalize.cpp
   src/pipeline/pose_covariance.cpp
   src/pipeline/run_statistics.cpp
   src/sampler/cluster_draws.cpp

@@ -61,6 +61,18 @@ pipeline:
   use_odometry: true         # switch: false runs a constant-pose motion model (no odometry tf)
   no_odometry_trans: 0.05    # m: translation noise std per frame when use_odometry is false
   no_odometry_rot: 0.05      # rad: rotation noise std per frame when use_odometry is false
+  start: relocalize          # name: "relocalize" finds the robot in a loaded map by its landmarks before mapping into it (an empty map starts here); "origin": the start pose is the map's origin
+relocalization:
+  min_matches: 3             # landmarks (>= 3): matches a transform must explain to place the robot in the map
+  min_match_share: 0.5       # fraction in (0, 1]: of the recent landmarks the transform must explain
+  candidates_per_landmark: 5 # landmarks (>= 1): map landmarks of the most similar signatures kept per recent landmark
+  distance_tolerance: 0.3    # m: pairwise distances in the map and in view may differ by this (partial views)
+  ambiguity_margin: 1        # matches (>= 1): the best transform needs this many more than any distinct one (symmetric layouts)
+  distinct_distance: 0.5     # m: transforms that place some landmark this far apart are distinct
+  max_position_std: 0.05     # m: a pose found must be this precise at the robot (position std) to be taken
+  max_heading_std: 0.025     # rad: ... and this precise in heading (about 1.4 degrees)
+  window_s: 10.0             # s: landmarks seen this recently (placed by odometry) are searched for in the map
+  lost_after_frames: 5       # frames (>= 1): tracking is lost after this many in a row whose associations all failed (gated, or landmarks near and none matched)
 ros:
   input: cloud                                        # name: "cloud" (PointCloud2) or "images" (depth + colour + camera_info)
   cloud_topic: /camera/depth_registered/points        # topic: PointCloud2 of the Kinect (openni/freenect name)
@@ -73,6 +85,7 @@ ros:
   map_path: ""                                        # file: SQLite map, loaded at start if it exists, saved at exit and on ~save_map
   tf_timeout: 0.1                                     # s: how long a frame waits for its transforms before it is skipped
   path_max_poses: 10000                               # poses: the ~path message keeps the latest this many
+  mode: mapping                                       # name: "mapping", or "localization" (landmarks correct the pose; the map is never changed nor written)
 features:
   min_depth: 0.3            # m, points with sensor depth z below are dropped
   max_depth: 8.0            # m, points with sensor depth z above are dropped

@@ -76,6 +76,7 @@ void AssociationScorer::score(std::uint32_t object, const ClusterDecision& decis
     if (visit.revisit) ++scores_.revisits;
   }
   visit.last_seen_s = stamp_s;
+  if (decision.is_new && decision.landmark_id == 0) return;  // unmatched in localisation mode
   if (decision.is_new) {
     origins_[decision.landmark_id] = {object, frame_};
     if (mapped_[object]++ == 0) ++scores_.objects;

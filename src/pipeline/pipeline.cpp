@@ -2,8 +2,11 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 #include "signature_slam/common/stopwatch.hpp"
+#include "signature_slam/features/features.hpp"
 
 namespace signature_slam {
 namespace {
@@ -64,6 +67,17 @@ std::vector<bool> rows_at_border(const RawCloud& cloud, const FeatureResult& fea
   return cut;
 }
 
+// The map's landmarks must have the features' colour bins (or none: clouds without colour).
+MapStore checked(MapStore map) {
+  const int bins = map.colour_bins();
+  if (bins > 0 && bins != kColourBins) {
+    throw std::invalid_argument("the map's landmarks have " + std::to_string(bins) +
+                                " colour bins, the features make " + std::to_string(kColourBins) +
+                                ": a map of another version of the colour signature");
+  }
+  return map;
+}
+
 }  // namespace
 
 Pipeline::Pipeline(const PipelineConfig& config, const Eigen::Isometry3d& T_base_camera,
@@ -72,22 +86,34 @@ Pipeline::Pipeline(const PipelineConfig& config, const Eigen::Isometry3d& T_base
       rng_(static_cast<Rng::result_type>(config.pipeline.seed)),
       features_(config.features),
       sampler_(config.sampler),
-      map_(std::move(map)),
+      map_(checked(std::move(map))),
       decision_(config.decision, map_),
-      ekf_(motion_model(config), T_base_camera) {}
+      ekf_(motion_model(config), T_base_camera),
+      relocalizer_(config.relocalization, config.decision, config.ekf.model()),
+      local_decision_(config.decision, local_map_) {
+  if (config_.pipeline.start == "relocalize") start_search();
+}
 
 FrameReport Pipeline::process(const RawCloud& cloud, const Eigen::Isometry3d& T_odom_base) {
   const Stopwatch total;
   FrameReport report;
   report.stamp_ns = cloud.stamp_ns;
+  if (state_ == TrackingState::kRelocalizing && map_.size() == 0) {
+    report.searched = true;  // nothing to search: the map starts at the current pose
+    report.relocalization.message = "the map is empty: nothing to match; mapping from here";
+    state_ = TrackingState::kTracking;
+  }
+  const bool tracking = state_ == TrackingState::kTracking;
 
   Stopwatch watch;
   predict(T_odom_base, cloud.stamp_ns);  // motion model from the odometry increment
   report.ms.ekf = watch.ms();
-  const Eigen::Isometry3d T_map_camera = ekf_.T_map_base() * ekf_.T_base_camera();
+  // While relocalising the frame is placed by odometry alone, in the odometry frame.
+  const Eigen::Isometry3d T_frame_camera =
+      (tracking ? ekf_.T_map_base() : T_odom_base_) * ekf_.T_base_camera();
 
   watch = Stopwatch();
-  report.features = features_.extract(cloud, T_map_camera);  // Algorithm 2, lines 2-3
+  report.features = features_.extract(cloud, T_frame_camera);  // Algorithm 2, lines 2-3
   report.ms.features = watch.ms();
 
   watch = Stopwatch();
@@ -98,14 +124,17 @@ FrameReport Pipeline::process(const RawCloud& cloud, const Eigen::Isometry3d& T_
 
   watch = Stopwatch();
   const std::vector<ClusterSummary> mapped = mappable(cloud, report);
-  report.decisions = decision_.process(mapped, cloud.stamp_ns);  // lines 5-12
-  report.ms.decision = watch.ms();
+  if (tracking) {
+    track(report, mapped, T_frame_camera);  // lines 5-12 and the EKF update
+  } else {
+    search(report, mapped, T_frame_camera);  // global relocalisation in the map
+    report.ms.decision = watch.ms();
+  }
 
-  watch = Stopwatch();
-  correct(report, mapped, T_map_camera);  // the matched and new landmarks update the EKF
-  report.ms.ekf += watch.ms();
-
-  report.T_map_base = ekf_.T_map_base();
+  report.state = state_;
+  report.localized = state_ == TrackingState::kTracking && !report.lost;
+  if (report.localized) T_map_odom_ = ekf_.T_map_base() * T_odom_base_.inverse();
+  report.T_map_base = report.localized ? ekf_.T_map_base() : T_map_odom_ * T_odom_base_;
   ++frames_;
   report.ms.total = total.ms();
   return report;
@@ -116,7 +145,7 @@ void Pipeline::predict(const Eigen::Isometry3d& T_odom_base, StampNs stamp) {
       config_.pipeline.use_odometry ? T_odom_base : Eigen::Isometry3d::Identity();
   const Eigen::Isometry3d T_prev_curr =
       frames_ == 0 ? Eigen::Isometry3d::Identity() : T_odom_base_.inverse() * odometry;
-  ekf_.predict(T_prev_curr, stamp);
+  if (state_ == TrackingState::kTracking) ekf_.predict(T_prev_curr, stamp);
   T_odom_base_ = odometry;
 }
 
@@ -141,11 +170,24 @@ std::vector<ClusterSummary> Pipeline::mappable(const RawCloud& cloud, FrameRepor
   return out;
 }
 
+void Pipeline::track(FrameReport& report, const std::vector<ClusterSummary>& mapped,
+                     const Eigen::Isometry3d& T_map_camera) {
+  Stopwatch watch;
+  report.decisions = mode_ == MapMode::kMapping ? decision_.process(mapped, report.stamp_ns)
+                                                : decision_.match(mapped);
+  report.ms.decision = watch.ms();
+  watch = Stopwatch();
+  correct(report, mapped, T_map_camera);  // the matched and new landmarks update the EKF
+  watch_for_loss(report);
+  report.ms.ekf += watch.ms();
+}
+
 void Pipeline::correct(FrameReport& report, const std::vector<ClusterSummary>& mapped,
                        const Eigen::Isometry3d& T_map_camera) {
   // A matched landmark is an update: one the filter does not know yet (of an earlier session)
   // first enters it at its stored mean. A new landmark enters through the inverse model.
-  // An absorbed cluster (a second piece of a matched landmark) is no measurement.
+  // An absorbed cluster (a second piece of a matched landmark) is no measurement, nor is an
+  // unmatched one in localisation mode (landmark id 0: kUnknownLandmark).
   std::vector<LandmarkMeasurement> batch[2];
   std::vector<std::size_t> index[2];
   const double s = config_.pipeline.map_landmark_std;
@@ -154,6 +196,10 @@ void Pipeline::correct(FrameReport& report, const std::vector<ClusterSummary>& m
     const ClusterDecision& decision = report.decisions[i];
     if (decision.absorbed) {
       report.outcomes[i] = {decision.landmark_id, MeasurementStatus::kDuplicate, 0.0};
+      continue;
+    }
+    if (decision.landmark_id == 0) {
+      report.outcomes[i] = {0, MeasurementStatus::kUnknownLandmark, 0.0};
       continue;
     }
     if (!decision.is_new && !ekf_.knows_landmark(decision.landmark_id)) {
@@ -172,7 +218,8 @@ void Pipeline::correct(FrameReport& report, const std::vector<ClusterSummary>& m
       report.outcomes[index[add][k]] = results[add].outcomes[k];
     }
   }
-  // The map keeps the filter's estimate of each landmark's position.
+  // The map keeps the filter's estimate of each landmark's position (in mapping mode).
+  if (mode_ == MapMode::kLocalization) return;
   for (const MeasurementOutcome& outcome : report.outcomes) {
     if (!ekf_.has_landmark(outcome.landmark_id)) continue;
     Landmark landmark = map_.get(outcome.landmark_id);

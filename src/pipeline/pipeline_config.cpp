@@ -15,11 +15,19 @@ void PipelineOptions::validate() const {
           "must be > 0");
   require(no_odometry_rot > 0.0 && std::isfinite(no_odometry_rot), "pipeline/no_odometry_rot",
           "must be > 0");
+  require(start == "relocalize" || start == "origin", "pipeline/start",
+          "must be \"relocalize\" or \"origin\", got \"" + start + "\"");
+}
+
+MapMode map_mode(const std::string& name, const std::string& field) {
+  require(name == "mapping" || name == "localization", field,
+          "must be \"mapping\" or \"localization\", got \"" + name + "\"");
+  return name == "mapping" ? MapMode::kMapping : MapMode::kLocalization;
 }
 
 std::vector<std::string> PipelineConfig::sections() {
-  return {FeaturesConfig::kSection, SamplerConfig::kSection, DecisionConfig::kSection,
-          EkfConfig::kSection, PipelineOptions::kSection};
+  return {FeaturesConfig::kSection, SamplerConfig::kSection,        DecisionConfig::kSection,
+          EkfConfig::kSection,      RelocalizationConfig::kSection, PipelineOptions::kSection};
 }
 
 void PipelineConfig::validate() const {
@@ -27,6 +35,7 @@ void PipelineConfig::validate() const {
   sampler.validate();
   decision.validate();
   ekf.validate();
+  relocalization.validate();
   pipeline.validate();
 }
 
@@ -36,6 +45,7 @@ PipelineConfig load_pipeline_config(const ParamSource& source) {
   load_config(source, config.sampler);
   load_config(source, config.decision);
   load_config(source, config.ekf);
+  load_config(source, config.relocalization);
   load_config(source, config.pipeline);
   return config;
 }

@@ -23,12 +23,21 @@ FrameStats frame_stats(const FrameReport& report, std::size_t landmarks, std::si
   s.output_points = report.features.counts.output_points;
   s.clusters = report.clusters.size();
   s.mapped = report.mapped.size();
-  for (const ClusterDecision& d : report.decisions)
-    (d.is_new ? s.new_landmarks : d.absorbed ? s.absorbed : s.matched)++;
+  for (const ClusterDecision& d : report.decisions) {
+    if (d.is_new) {
+      ++(d.landmark_id != 0 ? s.new_landmarks : s.unmatched);
+    } else {
+      ++(d.absorbed ? s.absorbed : s.matched);
+    }
+  }
   for (const MeasurementOutcome& o : report.outcomes)
     if (o.status == MeasurementStatus::kGated) ++s.gated;
   s.landmarks = landmarks;
   s.raw_bytes = raw_bytes;
+  s.localized = report.localized;
+  s.relocalized = report.searched && report.relocalization.found;
+  s.lost = report.lost;
+  if (report.searched) s.search = report.relocalization.message;
   s.ms = {{"features", report.ms.features},
           {"sampling", report.ms.sampling},
           {"decision", report.ms.decision},

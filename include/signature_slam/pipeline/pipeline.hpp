@@ -13,6 +13,7 @@
 #include "signature_slam/features/features.hpp"
 #include "signature_slam/matching/decision.hpp"
 #include "signature_slam/matching/map_store.hpp"
+#include "signature_slam/matching/relocalization.hpp"
 #include "signature_slam/sampler/sampler.hpp"
 
 namespace signature_slam {
@@ -34,6 +35,10 @@ struct PipelineOptions {
   bool use_odometry = true;         // switch, false: constant-pose motion model (no odometry)
   double no_odometry_trans = 0.05;  // m, translation noise std per frame without odometry
   double no_odometry_rot = 0.05;    // rad, rotation noise std per frame without odometry
+  // name, how a session begins: "relocalize" finds the robot in a loaded map by its landmarks
+  // (global relocalisation) before mapping anything into it, and starts at the origin of an empty
+  // map; "origin" takes the start pose as the map's origin.
+  std::string start = "relocalize";
 
   void validate() const;
   template <class V>
@@ -46,6 +51,7 @@ struct PipelineOptions {
     v("use_odometry", use_odometry);
     v("no_odometry_trans", no_odometry_trans);
     v("no_odometry_rot", no_odometry_rot);
+    v("start", start);
   }
 };
 
@@ -55,6 +61,7 @@ struct PipelineConfig {
   SamplerConfig sampler;
   DecisionConfig decision;
   EkfConfig ekf;
+  RelocalizationConfig relocalization;
   PipelineOptions pipeline;
 
   /// The section names, for refusing unknown ones in a parameter file.
@@ -75,6 +82,18 @@ struct FrameTimings {
   double total = 0.0;     // ms, the whole process() call
 };
 
+/// What the pipeline does with the map: "mapping" matches, merges and adds landmarks;
+/// "localization" matches them to correct the pose and changes nothing in the map.
+enum class MapMode { kMapping, kLocalization };
+/// Parses "mapping" or "localization"; throws ConfigError naming `field` otherwise.
+MapMode map_mode(const std::string& name, const std::string& field);
+
+/// Whether the pipeline knows where the robot is in the map.
+enum class TrackingState {
+  kTracking,      // the filter tracks the pose in the map frame
+  kRelocalizing,  // searching the map (at the start, or after tracking was lost); nothing mapped
+};
+
 /// What one frame produced.
 struct FrameReport {
   StampNs stamp_ns = 0;                      // ns, the cloud's stamp
@@ -84,13 +103,21 @@ struct FrameReport {
   std::vector<ClusterDecision> decisions;    // one per `mapped` cluster
   std::vector<MeasurementOutcome> outcomes;  // EKF outcome, one per decision (absorbed: kDuplicate)
   SamplerDiagnostics sampler;                // ESS, resampling, clusters alive
-  Eigen::Isometry3d T_map_base = Eigen::Isometry3d::Identity();  // after the update
+  // After the update; while relocalising (localized false) the last pose known in the map.
+  Eigen::Isometry3d T_map_base = Eigen::Isometry3d::Identity();
+  TrackingState state = TrackingState::kTracking;  // after this frame
+  bool localized = true;  // T_map_base is this frame's pose in the map frame
+  bool lost = false;      // tracking was lost at this frame; the search starts with the next
+  bool searched = false;  // a relocalisation search ran in this frame (its result below)
+  RelocalizationResult relocalization;
   FrameTimings ms;
 };
 
 class Pipeline {
  public:
-  /// `map` holds the landmarks of earlier sessions (lifelong mapping) or is empty.
+  /// `map` holds the landmarks of earlier sessions (lifelong mapping) or is empty. With
+  /// pipeline/start "relocalize" and landmarks in `map` the first frames search for the robot
+  /// in it. Throws std::invalid_argument when the map's colour bins are not the features'.
   Pipeline(const PipelineConfig& config, const Eigen::Isometry3d& T_base_camera,
            MapStore map = MapStore());
   Pipeline(const Pipeline&) = delete;  // the decision layer refers to map_
@@ -105,18 +132,43 @@ class Pipeline {
     ekf_.set_T_base_camera(T_base_camera);
   }
 
+  /// Mapping or localisation only, from the next frame on.
+  void set_mode(MapMode mode) { mode_ = mode; }
+  MapMode mode() const { return mode_; }
+  TrackingState state() const { return state_; }
+  bool localized() const { return state_ == TrackingState::kTracking; }
+
+  /// The robot's pose now (at the last frame's odometry) and its covariance (x, y, z, rx, ry,
+  /// rz with rotations about the map axes, the layout of geometry_msgs/PoseWithCovariance; the
+  /// planar model reads x, y and yaw): an operator's /initialpose. Tracking continues from it.
+  /// Throws std::invalid_argument, nothing changed, for a non-rigid pose or a covariance that is
+  /// not finite, symmetric and positive semi-definite.
+  void set_pose(const Eigen::Isometry3d& T_map_base,
+                const Eigen::Matrix<double, 6, 6>& covariance_map_axes);
+  /// Searches the map for the robot again from the next frame on (as when tracking is lost).
+  void relocalize();
+
   const MapStore& map() const { return map_; }
   const EkfSlam& filter() const { return ekf_; }
   const PipelineConfig& config() const { return config_; }
-  /// The correction that tf publishes as map -> odom.
-  Eigen::Isometry3d T_map_odom() const { return ekf_.T_map_base() * T_odom_base_.inverse(); }
+  /// The correction that tf publishes as map -> odom: while relocalising, the last one known.
+  Eigen::Isometry3d T_map_odom() const { return T_map_odom_; }
   std::size_t frames() const { return frames_; }
 
  private:
   void predict(const Eigen::Isometry3d& T_odom_base, StampNs stamp);
   std::vector<ClusterSummary> mappable(const RawCloud& cloud, FrameReport& report) const;
+  void track(FrameReport& report, const std::vector<ClusterSummary>& mapped,
+             const Eigen::Isometry3d& T_map_camera);
   void correct(FrameReport& report, const std::vector<ClusterSummary>& mapped,
                const Eigen::Isometry3d& T_map_camera);
+  void watch_for_loss(FrameReport& report);
+  void search(FrameReport& report, const std::vector<ClusterSummary>& mapped,
+              const Eigen::Isometry3d& T_odom_camera);
+  std::vector<QueryLandmark> query(StampNs stamp, const Eigen::Isometry3d& T_odom_camera) const;
+  void record_drift(StampNs stamp);
+  void prune_local(StampNs stamp);
+  void start_search();
 
   PipelineConfig config_;
   Rng rng_;
@@ -125,7 +177,26 @@ class Pipeline {
   MapStore map_;
   DecisionLayer decision_;
   EkfSlam ekf_;
+  Relocalizer relocalizer_;
+  // While relocalising: the landmarks of the recent frames in the odometry frame (placed by
+  // odometry alone, matched with each other by a decision layer of their own), and the map's.
+  MapStore local_map_;
+  DecisionLayer local_decision_;
+  std::vector<Landmark> map_landmarks_;
+  // Per frame of the search: the odometry's variances summed over its increments since the search
+  // began (the EKF's noise model), so that the drift between two frames is their difference.
+  struct Drift {
+    StampNs stamp;
+    Eigen::Isometry3d T_odom_base;
+    double translation;  // m^2
+    double rotation;     // rad^2
+  };
+  std::vector<Drift> recent_odometry_;
+  MapMode mode_ = MapMode::kMapping;
+  TrackingState state_ = TrackingState::kTracking;
+  std::size_t failed_frames_ = 0;  // frames in a row whose associations all failed
   Eigen::Isometry3d T_odom_base_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_map_odom_ = Eigen::Isometry3d::Identity();
   std::size_t frames_ = 0;
 };
 
@@ -133,5 +204,10 @@ class Pipeline {
 /// layout of geometry_msgs/PoseWithCovariance. The planar model fills x, y and rz (yaw) only;
 /// the 6-DoF model's body-frame rotation error dtheta is rotated into the map frame (R dtheta).
 Eigen::Matrix<double, 6, 6> pose_covariance_map_axes(const EkfSlam& ekf);
+
+/// The inverse of pose_covariance_map_axes for a pose T_map_base: the covariance of the filter's
+/// pose error (EkfSlam::error_covariance's pose block) whose map-axes form is `map_axes`.
+Eigen::MatrixXd pose_error_covariance(PoseModel model, const Eigen::Isometry3d& T_map_base,
+                                      const Eigen::Matrix<double, 6, 6>& map_axes);
 
 }  // namespace signature_slam

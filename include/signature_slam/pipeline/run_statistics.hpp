@@ -23,11 +23,16 @@ struct FrameStats {
   std::size_t clusters = 0;          // clusters of the frame
   std::size_t mapped = 0;            // clusters sent to the decision layer
   std::size_t new_landmarks = 0;     // decisions that made a landmark
+  std::size_t unmatched = 0;         // decisions without a match in localisation mode
   std::size_t matched = 0;           // decisions that matched a stored landmark
   std::size_t absorbed = 0;          // decisions absorbed by a landmark another cluster matched
   std::size_t gated = 0;             // matches the EKF's gate rejected
   std::size_t landmarks = 0;         // landmarks in the map after the frame
   std::size_t raw_bytes = 0;         // bytes of the cloud message
+  bool localized = true;             // the frame's pose in the map is known
+  bool relocalized = false;          // a relocalisation search found the robot in this frame
+  bool lost = false;                 // tracking was lost in this frame
+  std::string search;                // the relocalisation search's account; "" when none ran
   std::map<std::string, double> ms;  // ms per stage and "total"
 };
 

@@ -22,6 +22,9 @@ struct RosConfig {
   std::string map_path;        // file, SQLite map loaded at start (if it exists) and saved to
   double tf_timeout = 0.1;     // s, how long the node waits for a frame's transforms
   int path_max_poses = 10000;  // poses, the ~path message keeps the latest this many
+  // name, "mapping" or "localization" (landmarks correct the pose, the map is never changed or
+  // written)
+  std::string mode = "mapping";
 
   void validate() const {
     require(input == "cloud" || input == "images", "ros/input",
@@ -31,6 +34,8 @@ struct RosConfig {
             "frame names must not be empty");
     require(tf_timeout >= 0.0, "ros/tf_timeout", "must be >= 0");
     require(path_max_poses >= 1, "ros/path_max_poses", "must be >= 1");
+    require(mode == "mapping" || mode == "localization", "ros/mode",
+            "must be \"mapping\" or \"localization\", got \"" + mode + "\"");
   }
   template <class V>
   void visit(V&& v) {
@@ -45,6 +50,7 @@ struct RosConfig {
     v("map_path", map_path);
     v("tf_timeout", tf_timeout);
     v("path_max_poses", path_max_poses);
+    v("mode", mode);
   }
 };
 

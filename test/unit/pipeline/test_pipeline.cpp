@@ -163,7 +163,9 @@ TEST(Pipeline, ReloadedMapContinuesItsIds) {
   for (const SimulatedFrame& f : sequence) first.process(f.cloud, f.T_odom_base);
   const std::string path = ::testing::TempDir() + "/pipeline_lifelong.db";
   first.map().save(path);
-  Pipeline second(config(), mounting(), MapStore::load(path));
+  PipelineConfig continued = config();
+  continued.pipeline.start = "origin";  // the second session starts where the first did
+  Pipeline second(continued, mounting(), MapStore::load(path));
   EXPECT_EQ(second.map().size(), first.map().size());
   for (const SimulatedFrame& f : sequence) second.process(f.cloud, f.T_odom_base);
   EXPECT_GE(second.map().next_id(), first.map().next_id());
@@ -204,7 +206,9 @@ TEST(Pipeline, ALoadedMapRelocalisesTheNextSession) {
   for (const SimulatedFrame& f : sequence) first.process(f.cloud, f.T_odom_base);
   const std::string path = ::testing::TempDir() + "/pipeline_relocalise.db";
   first.map().save(path);
-  Pipeline with_map(config(), mounting(), MapStore::load(path));
+  PipelineConfig continued = config();
+  continued.pipeline.start = "origin";  // the second session starts where the first did
+  Pipeline with_map(continued, mounting(), MapStore::load(path));
   Pipeline from_scratch(config(), mounting());
   const double relocalised = session_error(with_map, sequence);
   const double alone = session_error(from_scratch, sequence);

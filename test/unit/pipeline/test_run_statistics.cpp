@@ -39,11 +39,14 @@ TEST(RunStatistics, MeansAndStages) {
   EXPECT_DOUBLE_EQ(stages.at("total").p95, 29.0);  // position 1.9: 20 + 0.9 * 10
 }
 
-// A frame's decisions counted by kind (new, matched, absorbed) and its gated outcomes.
+// A frame's decisions counted by kind (new, unmatched in localisation mode, matched, absorbed),
+// its gated outcomes and its tracking state.
 TEST(RunStatistics, FrameStatsCountDecisionsByKind) {
   FrameReport report;
-  report.decisions.resize(5);
+  report.decisions.resize(6);
   report.decisions[0].is_new = true;
+  report.decisions[0].landmark_id = 7;
+  report.decisions[5].is_new = true;  // no landmark made: unmatched
   report.decisions[2].absorbed = true;
   report.decisions[3].absorbed = true;
   report.outcomes.resize(5);
@@ -58,6 +61,16 @@ TEST(RunStatistics, FrameStatsCountDecisionsByKind) {
   EXPECT_EQ(s.clusters, 7u);
   EXPECT_EQ(s.landmarks, 12u);
   EXPECT_EQ(s.raw_bytes, 3000u);
+  EXPECT_EQ(s.unmatched, 1u);
+  EXPECT_TRUE(s.localized);
+  EXPECT_EQ(s.search, "");
+  report.localized = false;
+  report.searched = true;
+  report.relocalization.message = "2 landmarks in view, 3 needed";
+  const FrameStats searching = frame_stats(report, 12, 3000);
+  EXPECT_FALSE(searching.localized);
+  EXPECT_FALSE(searching.relocalized);
+  EXPECT_EQ(searching.search, "2 landmarks in view, 3 needed");
 }
 
 }  // namespace
