@@ -33,6 +33,7 @@ set(SIGNATURE_SLAM_CORE_SOURCES
   src/matching/map_codec.cpp
   src/matching/map_file.cpp
   src/matching/map_load.cpp
+  src/matching/map_merge.cpp
   src/matching/map_sqlite.cpp
   src/matching/map_store.cpp
   src/matching/relocalization.cpp
