@@ -1,7 +1,8 @@
-// map_tool: inspect and export a landmark map file.
+// map_tool: inspect, export and merge landmark map files.
 //
 //   map_tool info FILE                                   summary; last line is one JSON object
 //   map_tool export FILE --format csv|json [--out FILE]  every landmark's signature
+//   map_tool merge A B --out C [--transform ...] [--config YAML]  B merged into A's frame
 #include <sys/stat.h>
 
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "map_merge_tool.hpp"
 #include "signature_slam/display/colour_display.hpp"
 #include "signature_slam/matching/map_store.hpp"
 
@@ -23,11 +25,18 @@ using signature_slam::MapStore;
 constexpr const char* kUsage =
     "usage: map_tool info FILE\n"
     "       map_tool export FILE --format csv|json [--out FILE]\n"
+    "       map_tool merge A B --out C [--transform X,Y,YAW | X,Y,Z,QX,QY,QZ,QW] [--config YAML]\n"
     "info prints a summary whose last line is one line of JSON (landmarks, file_bytes,\n"
     "bytes_per_landmark, schema_version, colour_bins, next_id, bbox); export writes every\n"
     "landmark (id, stamps in ns, observations, weight, mean in m, covariance upper triangle in\n"
     "m^2, lambda, colour probabilities; JSON also display_rgb in [0, 1], the colour rviz shows)\n"
-    "to stdout or --out.\n";
+    "to stdout or --out.\n"
+    "merge writes to C the landmarks of A and of B moved into A's frame: one seen in both is\n"
+    "merged, one seen in only one is kept. The transform T_A_B is --transform (planar x, y, yaw\n"
+    "or a 6-DoF pose, in m and rad) or, by default, found by the relocalisation search of B's\n"
+    "landmarks in A (the sections decision, relocalization, ekf/pose_model and\n"
+    "pipeline/map_landmark_std of --config); without a consistent transform it refuses (exit\n"
+    "1). A merge of a map with itself writes A unchanged. The last line is one JSON object.\n";
 
 // Shortest text that reads back as the same float (9 significant digits).
 std::string num(double v) {
@@ -159,6 +168,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     const auto& words = args.positional();
+    if (words.size() == 3 && words[0] == "merge") {
+      args.allow_only({"out", "transform", "config"});
+      return signature_slam::cli::merge(words[1], words[2], args);
+    }
     if (words.size() != 2)
       throw std::invalid_argument("expected a command and a FILE\n" + std::string(kUsage));
     if (words[0] == "info") {
