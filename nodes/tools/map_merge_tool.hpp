@@ -10,43 +10,14 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "config_file.hpp"
 #include "json.hpp"
-#include "signature_slam/common/yaml_params.hpp"
+#include "pose_text.hpp"
 #include "signature_slam/matching/map_merge.hpp"
 #include "signature_slam/matching/relocalization.hpp"
 #include "signature_slam/pipeline/pipeline.hpp"
 
 namespace signature_slam::cli {
-
-// X,Y,YAW (planar) or X,Y,Z,QX,QY,QZ,QW.
-inline Eigen::Isometry3d parse_transform(const std::string& text) {
-  std::vector<double> v;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    std::size_t used = 0;
-    try {
-      v.push_back(std::stod(item, &used));
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(v.back()))
-      throw std::invalid_argument("--transform: '" + item + "' is not a number");
-  }
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  if (v.size() == 3) {
-    T.translation() = Eigen::Vector3d(v[0], v[1], 0.0);
-    T.linear() = Eigen::AngleAxisd(v[2], Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    return T;
-  }
-  const Eigen::Quaterniond q(v.size() == 7 ? v[6] : 0.0, v.size() == 7 ? v[3] : 0.0,
-                             v.size() == 7 ? v[4] : 0.0, v.size() == 7 ? v[5] : 0.0);
-  if (v.size() != 7 || std::abs(q.norm() - 1.0) > 1e-3)
-    throw std::invalid_argument("--transform takes X,Y,YAW or X,Y,Z,QX,QY,QZ,QW (unit quaternion)");
-  T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
-  T.linear() = q.normalized().toRotationMatrix();
-  return T;
-}
 
 inline bool same_landmarks(const std::vector<Landmark>& a, const std::vector<Landmark>& b) {
   if (a.size() != b.size()) return false;
@@ -64,14 +35,17 @@ inline bool same_landmarks(const std::vector<Landmark>& a, const std::vector<Lan
 
 // T_A_B: given, or found by searching A for B's landmarks. Throws when none is consistent.
 inline Eigen::Isometry3d transform_between(const std::vector<Landmark>& a,
-                                           const std::vector<Landmark>& b, const Args& args,
-                                           const PipelineConfig& config, std::size_t& matches) {
-  if (args.has("transform")) return parse_transform(args.get("transform"));
+                                           const std::vector<Landmark>& b,
+                                           const std::string& transform,
+                                           const Validated<PipelineConfig>& config,
+                                           std::size_t& matches) {
+  if (!transform.empty()) return parse_pose("--transform", transform);
   if (a.empty() || b.empty()) return Eigen::Isometry3d::Identity();  // nothing to align
-  const double s2 = config.pipeline.map_landmark_std * config.pipeline.map_landmark_std;
+  const double s2 = config->pipeline.map_landmark_std * config->pipeline.map_landmark_std;
   std::vector<QueryLandmark> query;
   for (const Landmark& lm : b) query.push_back({lm, s2 * Eigen::Matrix3d::Identity()});
-  const Relocalizer relocalizer(config.relocalization, config.decision, config.ekf.model());
+  const Relocalizer relocalizer(config.section(&PipelineConfig::relocalization),
+                                config.section(&PipelineConfig::decision), config->ekf.model());
   const RelocalizationResult found = relocalizer.search(query, a, s2);
   if (!found.found) {
     throw std::runtime_error("no consistent transform between the maps (" + found.message +
@@ -81,11 +55,16 @@ inline Eigen::Isometry3d transform_between(const std::vector<Landmark>& a,
   return found.T_map_query;
 }
 
-inline int merge(const std::string& path_a, const std::string& path_b, const Args& args) {
-  const std::string out = args.require("out");
-  PipelineConfig config;
-  if (args.has("config"))
-    config = load_pipeline_config(YamlParamSource::from_file(args.get("config")));
+/// The options of `map_tool merge`.
+struct MergeOptions {
+  std::string a, b, out;  // map files
+  std::string transform;  // T_A_B as X,Y,YAW or X,Y,Z,QX,QY,QZ,QW; empty: searched
+  std::string config;     // YAML parameter file; empty: defaults
+};
+
+inline int merge(const MergeOptions& options) {
+  const std::string &path_a = options.a, &path_b = options.b, &out = options.out;
+  const Validated<PipelineConfig> config = load_pipeline_config(config_source(options.config));
   MapStore a = MapStore::load(path_a);
   const MapStore b = MapStore::load(path_b);
   if (a.colour_bins() >= 0 && b.colour_bins() >= 0 && a.colour_bins() != b.colour_bins()) {
@@ -93,31 +72,37 @@ inline int merge(const std::string& path_a, const std::string& path_b, const Arg
                                 " colour bins, " + path_a + " " + std::to_string(a.colour_bins()));
   }
   const std::vector<Landmark> la = a.all(), lb = b.all();
-  JsonObject json;
   if (same_landmarks(la, lb)) {
     std::printf("map_tool: %s holds the same landmarks as %s: nothing to merge\n", path_b.c_str(),
                 path_a.c_str());
     a.save(out);
-    json.add("landmarks", a.size()).add("merged", 0).add("added", 0).add("unchanged", a.size());
-    std::printf("%s\n", json.str().c_str());
+    print_line({{"landmarks", a.size()}, {"merged", 0}, {"added", 0}, {"unchanged", a.size()}});
     return 0;
   }
   std::size_t matches = 0;
-  const Eigen::Isometry3d T = transform_between(la, lb, args, config, matches);
-  const MapMergeResult r = merge_maps(a, transformed(lb, T), config.decision);
+  const Eigen::Isometry3d T = transform_between(la, lb, options.transform, config, matches);
+  const MapMergeResult r =
+      merge_maps(a, transformed(lb, T), config.section(&PipelineConfig::decision));
   a.save(out);
   const Eigen::Quaterniond q(T.linear());
   std::printf(
       "map_tool: %zu landmarks of %s merged, %zu taken over, %zu unchanged, %zu added: "
       "%zu landmarks in %s\n",
       r.merged, path_b.c_str(), r.replaced, r.unchanged, r.added, a.size(), out.c_str());
-  json.add("landmarks", a.size()).add("merged", r.merged).add("replaced", r.replaced);
-  json.add("unchanged", r.unchanged).add("added", r.added).add("search_matches", matches);
-  JsonObject t;
-  t.add("x", T.translation().x()).add("y", T.translation().y()).add("z", T.translation().z());
-  t.add("qx", q.x()).add("qy", q.y()).add("qz", q.z()).add("qw", q.w());
-  json.add("T_A_B", t);
-  std::printf("%s\n", json.str().c_str());
+  const Json t = {{"x", T.translation().x()},
+                  {"y", T.translation().y()},
+                  {"z", T.translation().z()},
+                  {"qx", q.x()},
+                  {"qy", q.y()},
+                  {"qz", q.z()},
+                  {"qw", q.w()}};
+  print_line({{"landmarks", a.size()},
+              {"merged", r.merged},
+              {"replaced", r.replaced},
+              {"unchanged", r.unchanged},
+              {"added", r.added},
+              {"search_matches", matches},
+              {"T_A_B", t}});
   return 0;
 }
 

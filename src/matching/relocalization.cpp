@@ -14,23 +14,6 @@
 
 namespace signature_slam {
 
-void RelocalizationConfig::validate() const {
-  const auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
-  require(min_matches >= 3, "relocalization/min_matches", "must be >= 3");
-  require(positive(min_match_share) && min_match_share <= 1.0, "relocalization/min_match_share",
-          "must be in (0, 1]");
-  require(candidates_per_landmark >= 1, "relocalization/candidates_per_landmark", "must be >= 1");
-  require(positive(distance_tolerance), "relocalization/distance_tolerance",
-          "must be finite and > 0");
-  require(ambiguity_margin >= 1, "relocalization/ambiguity_margin", "must be >= 1");
-  require(positive(distinct_distance), "relocalization/distinct_distance",
-          "must be finite and > 0");
-  require(positive(max_position_std), "relocalization/max_position_std", "must be finite and > 0");
-  require(positive(max_heading_std), "relocalization/max_heading_std", "must be finite and > 0");
-  require(positive(window_s), "relocalization/window_s", "must be finite and > 0");
-  require(lost_after_frames >= 1, "relocalization/lost_after_frames", "must be >= 1");
-}
-
 namespace {
 
 using relocalization::PointPair;
@@ -288,12 +271,9 @@ std::vector<Hypothesis> hypotheses(const Search& search, const std::vector<Candi
 
 }  // namespace
 
-Relocalizer::Relocalizer(const RelocalizationConfig& config, const DecisionConfig& decision,
-                         PoseModel model)
-    : config_(config), decision_(decision), model_(model) {
-  config_.validate();
-  decision_.validate();
-}
+Relocalizer::Relocalizer(const Validated<RelocalizationConfig>& config,
+                         const Validated<DecisionConfig>& decision, PoseModel model)
+    : config_(*config), decision_(*decision), model_(model) {}
 
 RelocalizationResult Relocalizer::search(const std::vector<QueryLandmark>& query,
                                          const std::vector<Landmark>& map,

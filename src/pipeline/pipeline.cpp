@@ -11,19 +11,13 @@
 namespace signature_slam {
 namespace {
 
-PipelineConfig validated(const PipelineConfig& config) {
-  config.validate();
-  return config;
-}
-
 // Without odometry the base is predicted to stay put, with a per-frame noise large enough to
-// cover the motion between frames.
-EkfConfig motion_model(const PipelineConfig& config) {
-  EkfConfig ekf = config.ekf;
-  if (!config.pipeline.use_odometry) {
-    ekf.odom_trans_floor = config.pipeline.no_odometry_trans;
-    ekf.odom_rot_floor = config.pipeline.no_odometry_rot;
-  }
+// cover the motion between frames (a new EKF config, checked as such).
+Validated<EkfConfig> motion_model(const Validated<PipelineConfig>& config) {
+  if (config->pipeline.use_odometry) return config.section(&PipelineConfig::ekf);
+  EkfConfig ekf = config->ekf;
+  ekf.odom_trans_floor = config->pipeline.no_odometry_trans;
+  ekf.odom_rot_floor = config->pipeline.no_odometry_rot;
   return ekf;
 }
 
@@ -80,17 +74,24 @@ MapStore checked(MapStore map) {
 
 }  // namespace
 
-Pipeline::Pipeline(const PipelineConfig& config, const Eigen::Isometry3d& T_base_camera,
+MapMode map_mode(const std::string& name, const std::string& field) {
+  require(name == "mapping" || name == "localization", field,
+          "must be \"mapping\" or \"localization\", got \"" + name + "\"");
+  return name == "mapping" ? MapMode::kMapping : MapMode::kLocalization;
+}
+
+Pipeline::Pipeline(const Validated<PipelineConfig>& config, const Eigen::Isometry3d& T_base_camera,
                    MapStore map)
-    : config_(validated(config)),
-      rng_(static_cast<Rng::result_type>(config.pipeline.seed)),
-      features_(config.features),
-      sampler_(config.sampler),
+    : config_(*config),
+      rng_(static_cast<Rng::result_type>(config->pipeline.seed)),
+      features_(config.section(&PipelineConfig::features)),
+      sampler_(config.section(&PipelineConfig::sampler)),
       map_(checked(std::move(map))),
-      decision_(config.decision, map_),
+      decision_(config.section(&PipelineConfig::decision), map_),
       ekf_(motion_model(config), T_base_camera),
-      relocalizer_(config.relocalization, config.decision, config.ekf.model()),
-      local_decision_(config.decision, local_map_) {
+      relocalizer_(config.section(&PipelineConfig::relocalization),
+                   config.section(&PipelineConfig::decision), config->ekf.model()),
+      local_decision_(config.section(&PipelineConfig::decision), local_map_) {
   if (config_.pipeline.start == "relocalize") start_search();
 }
 

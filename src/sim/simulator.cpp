@@ -1,11 +1,11 @@
-// The simulated sequence (issue 7): ground-truth poses along the loop, drifting odometry and the
+// The simulated sequence: ground-truth poses along the loop, drifting odometry and the
 // Kinect's clouds, frame by frame.
 #include "signature_slam/sim/simulator.hpp"
 
 namespace signature_slam {
 namespace {
 
-Scene build_scene(const SimulatorConfig& cfg, const LoopPath& path, Rng& rng) {
+Scene build_scene(const Validated<SimulatorConfig>& cfg, const LoopPath& path, Rng& rng) {
   Scene scene = build_rooms(cfg);
   place_objects(cfg, path, scene, rng);
   return scene;
@@ -26,8 +26,8 @@ Eigen::Isometry3d kinect_mounting(const SimulatorConfig& cfg) {
   return T;
 }
 
-Simulator::Simulator(const SimulatorConfig& cfg, Rng& rng)
-    : cfg_((cfg.validate(), cfg)),
+Simulator::Simulator(const Validated<SimulatorConfig>& cfg, Rng& rng)
+    : cfg_(*cfg),
       rng_(rng),
       path_(build_path(cfg_, build_rooms(cfg_))),
       scene_(build_scene(cfg_, path_, rng_)),

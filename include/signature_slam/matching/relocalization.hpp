@@ -63,19 +63,18 @@ struct RelocalizationConfig {
   // whose associations all failed: gated by the filter, or landmarks near and none matched.
   int lost_after_frames = 5;
 
-  void validate() const;
   template <class V>
   void visit(V&& v) {
-    v("min_matches", min_matches);
-    v("min_match_share", min_match_share);
-    v("candidates_per_landmark", candidates_per_landmark);
-    v("distance_tolerance", distance_tolerance);
-    v("ambiguity_margin", ambiguity_margin);
-    v("distinct_distance", distinct_distance);
-    v("max_position_std", max_position_std);
-    v("max_heading_std", max_heading_std);
-    v("window_s", window_s);
-    v("lost_after_frames", lost_after_frames);
+    v("min_matches", min_matches, at_least(3));
+    v("min_match_share", min_match_share, greater_than(0.0) && at_most(1.0));
+    v("candidates_per_landmark", candidates_per_landmark, at_least(1));
+    v("distance_tolerance", distance_tolerance, positive());
+    v("ambiguity_margin", ambiguity_margin, at_least(1));
+    v("distinct_distance", distinct_distance, positive());
+    v("max_position_std", max_position_std, positive());
+    v("max_heading_std", max_heading_std, positive());
+    v("window_s", window_s, positive());
+    v("lost_after_frames", lost_after_frames, at_least(1));
   }
 };
 
@@ -103,8 +102,9 @@ struct RelocalizationResult {
 
 class Relocalizer {
  public:
-  /// Validates both configs (ConfigError naming the field).
-  Relocalizer(const RelocalizationConfig& config, const DecisionConfig& decision, PoseModel model);
+  /// A plain config is checked here (ConfigError naming the field).
+  Relocalizer(const Validated<RelocalizationConfig>& config,
+              const Validated<DecisionConfig>& decision, PoseModel model);
 
   /// Searches `map` (landmarks in the map frame, each position with covariance
   /// `map_position_variance` I, m^2) for the transform that places `query`. The precision is

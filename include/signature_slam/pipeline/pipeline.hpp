@@ -40,18 +40,17 @@ struct PipelineOptions {
   // map; "origin" takes the start pose as the map's origin.
   std::string start = "relocalize";
 
-  void validate() const;
   template <class V>
   void visit(V&& v) {
     v("seed", seed);
-    v("min_landmark_points", min_landmark_points);
-    v("max_landmark_std", max_landmark_std);
-    v("border_margin", border_margin);
-    v("map_landmark_std", map_landmark_std);
+    v("min_landmark_points", min_landmark_points, at_least(1));
+    v("max_landmark_std", max_landmark_std, positive());
+    v("border_margin", border_margin, non_negative());
+    v("map_landmark_std", map_landmark_std, positive());
     v("use_odometry", use_odometry);
-    v("no_odometry_trans", no_odometry_trans);
-    v("no_odometry_rot", no_odometry_rot);
-    v("start", start);
+    v("no_odometry_trans", no_odometry_trans, positive());
+    v("no_odometry_rot", no_odometry_rot, positive());
+    v("start", start, one_of({"relocalize", "origin"}));
   }
 };
 
@@ -64,14 +63,24 @@ struct PipelineConfig {
   RelocalizationConfig relocalization;
   PipelineOptions pipeline;
 
+  template <class F>
+  void visit_sections(F&& f) {
+    f(features);
+    f(sampler);
+    f(decision);
+    f(ekf);
+    f(relocalization);
+    f(pipeline);
+  }
   /// The section names, for refusing unknown ones in a parameter file.
-  static std::vector<std::string> sections();
-  void validate() const;
+  static std::vector<std::string> sections() { return section_names<PipelineConfig>(); }
 };
 
 /// Fills every section from `source` (absent keys keep their defaults) and validates once.
 /// Throws ConfigError naming the first bad key.
-PipelineConfig load_pipeline_config(const ParamSource& source);
+inline Validated<PipelineConfig> load_pipeline_config(const ParamSource& source) {
+  return load_config<PipelineConfig>(source);
+}
 
 /// Milliseconds spent per stage of one frame.
 struct FrameTimings {
@@ -118,7 +127,8 @@ class Pipeline {
   /// `map` holds the landmarks of earlier sessions (lifelong mapping) or is empty. With
   /// pipeline/start "relocalize" and landmarks in `map` the first frames search for the robot
   /// in it. Throws std::invalid_argument when the map's colour bins are not the features'.
-  Pipeline(const PipelineConfig& config, const Eigen::Isometry3d& T_base_camera,
+  /// A plain config is checked here, once (ConfigError naming the key).
+  Pipeline(const Validated<PipelineConfig>& config, const Eigen::Isometry3d& T_base_camera,
            MapStore map = MapStore());
   Pipeline(const Pipeline&) = delete;  // the decision layer refers to map_
   Pipeline& operator=(const Pipeline&) = delete;

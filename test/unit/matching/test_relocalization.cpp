@@ -251,11 +251,11 @@ TEST(Relocalization, BadSettingsNameTheField) {
   EXPECT_THROW(Relocalizer(c, DecisionConfig(), PoseModel::kPlanar), ConfigError);
   c = RelocalizationConfig();
   c.min_match_share = 0.0;
-  EXPECT_THROW(c.validate(), ConfigError);
+  EXPECT_THROW(Validated<RelocalizationConfig>{c}, ConfigError);
   c = RelocalizationConfig();
   c.window_s = -1.0;
   try {
-    c.validate();
+    static_cast<void>(Validated<RelocalizationConfig>{c});
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("relocalization/window_s"), std::string::npos);

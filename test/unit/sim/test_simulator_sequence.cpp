@@ -1,14 +1,11 @@
 // The simulated sequence: determinism per seed, the loop revisiting the same poses, odometry
-// drift statistics, object placement and labels, PCD output, and bad configurations.
+// drift statistics, object placement and labels, and bad configurations.
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <sstream>
-#include <type_traits>
 
+#include "common/config_values.hpp"
+#include "common/test_data.hpp"
 #include "signature_slam/common/yaml_params.hpp"
 #include "signature_slam/sim/simulator.hpp"
 
@@ -270,61 +267,10 @@ TEST(SimulatorSequence, LabelsNameTheSurfaceEachPointLiesOn) {
   EXPECT_GT(object_points, 100);
 }
 
-TEST(SimulatorSequence, WritesBinaryPcdThatReadsBack) {
-  // An independent parse: header lines up to "DATA binary", then 20 bytes per point.
-  RawCloud cloud;
-  cloud.width = 2;
-  cloud.height = 1;
-  cloud.xyz = {1.5f, -2.0f, 3.25f, std::nanf(""), std::nanf(""), std::nanf("")};
-  cloud.rgb = {255, 128, 1, 0, 0, 0};
-  cloud.labels = {7, 0};
-  const std::string path = ::testing::TempDir() + "/sim_test.pcd";
-  write_pcd(path, cloud);
-  std::ifstream in(path, std::ios::binary);
-  std::string line, header;
-  while (std::getline(in, line) && line != "DATA binary") header += line + "\n";
-  EXPECT_NE(header.find("FIELDS x y z rgb label\n"), std::string::npos);
-  EXPECT_NE(header.find("WIDTH 2\nHEIGHT 1\n"), std::string::npos);
-  EXPECT_NE(header.find("POINTS 2\n"), std::string::npos);
-  char data[40];
-  in.read(data, 40);
-  ASSERT_EQ(in.gcount(), 40);
-  float xyz[3];
-  std::uint32_t rgb = 0, label = 0;
-  std::memcpy(xyz, data, 12);
-  std::memcpy(&rgb, data + 12, 4);
-  std::memcpy(&label, data + 16, 4);
-  EXPECT_EQ(xyz[2], 3.25f);
-  EXPECT_EQ(rgb, (255u << 16) | (128u << 8) | 1u);
-  EXPECT_EQ(label, 7u);
-  std::memcpy(xyz, data + 20, 12);
-  EXPECT_TRUE(std::isnan(xyz[0]));
-  EXPECT_EQ(in.peek(), EOF);
-  std::remove(path.c_str());
-}
-
-TEST(SimulatorSequence, PcdWriterRefusesInconsistentCloudsAndBadPaths) {
-  RawCloud cloud;
-  cloud.width = 3;
-  cloud.height = 1;
-  cloud.xyz = {0, 0, 1, 0, 0, 2};
-  EXPECT_THROW(write_pcd(::testing::TempDir() + "/x.pcd", cloud), std::invalid_argument);
-  cloud.width = 2;
-  cloud.labels = {1};
-  EXPECT_THROW(write_pcd(::testing::TempDir() + "/x.pcd", cloud), std::invalid_argument);
-  cloud.labels.clear();
-  try {
-    write_pcd("/nonexistent/dir/x.pcd", cloud);
-    FAIL() << "no exception";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/x.pcd"), std::string::npos);
-  }
-}
-
 std::string error_of(const std::string& yaml) {
-  SimulatorConfig cfg;
   try {
-    load_config(YamlParamSource::from_string(yaml, "test.yaml"), cfg);
+    const Validated<SimulatorConfig> cfg =
+        load_config<SimulatorConfig>(YamlParamSource::from_string(yaml, "test.yaml"));
     Rng rng(1);
     Simulator sim(cfg, rng);
   } catch (const std::exception& e) {
@@ -377,37 +323,13 @@ TEST(SimulatorSequence, TooManyObjectsIsAClearError) {
   EXPECT_NE(message.find("cannot place a box"), std::string::npos) << message;
 }
 
-// Compares two configs field by field through visit(): pairs the values by position.
-struct FieldValues {
-  std::vector<std::string> text;
-  template <class T>
-  void operator()(const char* name, const T& value) {
-    std::ostringstream out;
-    out.precision(17);
-    if constexpr (std::is_same_v<T, std::vector<double>>) {
-      for (const double v : value) out << v << ' ';
-    } else if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
-      out << value.transpose();
-    } else {
-      out << value;
-    }
-    text.push_back(std::string(name) + "=" + out.str());
-  }
-};
-
 TEST(SimulatorSequence, SimulatorYamlDocumentsEveryFieldWithItsDefault) {
-  // config/simulator.yaml (two levels above this file) lists every field of the struct, and
-  // loading it changes nothing.
-  const std::string file = __FILE__;
-  const std::string yaml = file.substr(0, file.rfind("/test/unit/")) + "/config/simulator.yaml";
-  const YamlParamSource source = YamlParamSource::from_file(yaml);
-  SimulatorConfig loaded, defaults;
-  EXPECT_EQ(source.keys(SimulatorConfig::kSection), field_names(defaults));
-  load_config(source, loaded);
-  FieldValues a, b;
-  loaded.visit(a);
-  defaults.visit(b);
-  EXPECT_EQ(a.text, b.text);
+  // config/simulator.yaml lists every field of the struct, and loading it changes nothing.
+  const YamlParamSource source =
+      YamlParamSource::from_file(test::repo_file("config/simulator.yaml"));
+  EXPECT_EQ(source.keys(SimulatorConfig::kSection), field_names(SimulatorConfig{}));
+  EXPECT_EQ(test::field_values<SimulatorConfig>(load_config<SimulatorConfig>(source)),
+            test::field_values(SimulatorConfig{}));
 }
 
 }  // namespace
