@@ -12,7 +12,8 @@ add_library(signature_slam_ros SHARED
   src/ros/ros_config.cpp
   src/ros/ros_params.cpp
   src/ros/slam_driver.cpp
-  src/ros/slam_node.cpp)
+  src/ros/slam_node.cpp
+  src/ros/slam_node_lifelong.cpp)
 signature_slam_strict(signature_slam_ros)
 target_include_directories(signature_slam_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(signature_slam_ros PUBLIC signature_slam_core ${catkin_LIBRARIES}

@@ -43,13 +43,18 @@ std::string MapKeeper::save(const MapStore& map, Clock::time_point now) {
 
 std::string MapKeeper::save_requested(const MapStore& map) {
   if (path_.empty()) throw MapFileError("parameter ~ros/map_path is not set");
+  if (read_only_) {
+    throw MapFileError("localisation mode: " + path_ +
+                       " is never written (call ~set_mode_mapping first)");
+  }
   std::string done = save(map, Clock::now());
   owns_file_ = true;
   return done;
 }
 
 std::optional<std::string> MapKeeper::autosave(const MapStore& map, Clock::time_point now) {
-  if (path_.empty() || period_ == Clock::duration::zero() || now - last_save_ < period_)
+  if (path_.empty() || read_only_ || period_ == Clock::duration::zero() ||
+      now - last_save_ < period_)
     return std::nullopt;
   if (!may_replace()) {
     last_save_ = now;
@@ -65,6 +70,7 @@ std::optional<std::string> MapKeeper::autosave(const MapStore& map, Clock::time_
 std::string MapKeeper::save_at_exit(const MapStore* map) {
   if (path_.empty()) return "the map was not saved (~ros/map_path is not set)";
   if (map == nullptr) return "no frame processed: " + path_ + " left as it was";
+  if (read_only_) return "localisation mode: " + path_ + " left as it was";
   if (!may_replace()) {
     return path_ + " kept as it was (the earlier session's map): ~reset cleared the map in " +
            "this run; set ~ros/save_after_reset to save over it, or call ~save_map";

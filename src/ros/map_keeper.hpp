@@ -2,7 +2,8 @@
 // worker) and at exit. After ~reset the map in memory is a new session's: an automatic save
 // (autosave, exit) then replaces the file of the earlier session only when ~ros/save_after_reset
 // is set, or when the file is this new session's own (there was none at the reset, or ~save_map
-// wrote it since). No ROS here, so that the rules are unit-tested.
+// wrote it since). In localisation mode (read only) the file is never written, by any of them.
+// No ROS here, so that the rules are unit-tested.
 #pragma once
 
 #include <chrono>
@@ -26,6 +27,9 @@ class MapKeeper {
   MapStore load(std::string& log) const;
 
   void on_reset();
+  /// Localisation mode: while set, no save of any kind writes the file.
+  void set_read_only(bool read_only) { read_only_ = read_only; }
+  bool read_only() const { return read_only_; }
   /// ~save_map: saves (throws MapFileError on failure) and returns what was done.
   std::string save_requested(const MapStore& map);
   /// An autosave when the period has passed since the last save; returns a message when it
@@ -50,6 +54,7 @@ class MapKeeper {
   bool reset_ = false;      // ~reset was called in this run
   bool owns_file_ = false;  // the file at path_ holds the session after the reset
   bool refusal_told_ = false;
+  bool read_only_ = false;  // localisation mode
 };
 
 }  // namespace signature_slam::ros_glue

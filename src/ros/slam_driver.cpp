@@ -21,8 +21,36 @@ std::optional<Eigen::Isometry3d> lookup(const tf2::BufferCore& tf, const std::st
 }  // namespace
 
 SlamDriver::SlamDriver(const Validated<PipelineConfig>& config, FrameNames names,
-                       MapStore initial_map)
-    : config_(config), names_(std::move(names)), initial_map_(std::move(initial_map)) {}
+                       MapStore initial_map, MapMode mode)
+    : config_(config),
+      names_(std::move(names)),
+      initial_map_(std::move(initial_map)),
+      mode_(mode) {}
+
+void SlamDriver::set_mode(MapMode mode) {
+  mode_ = mode;
+  if (pipeline_) pipeline_->set_mode(mode);
+}
+
+void SlamDriver::set_pose(const Eigen::Isometry3d& T_map_base,
+                          const Eigen::Matrix<double, 6, 6>& covariance) {
+  if (pipeline_) {
+    pipeline_->set_pose(T_map_base, covariance);
+    return;
+  }
+  // Checked now by a throwaway filter, applied when the pipeline is made at the first frame.
+  EkfSlam check(config_.section(&PipelineConfig::ekf));
+  check.reset_pose(T_map_base, pose_error_covariance(check.pose_model(), T_map_base, covariance));
+  start_pose_.emplace(T_map_base, covariance);
+}
+
+void SlamDriver::record(const FrameReport& report) {
+  if (report.localized) trajectory_.push_back({report.stamp_ns, report.T_map_base});
+  if (report.lost) events_.push_back({report.stamp_ns, false, report.T_map_base, "tracking lost"});
+  if (report.searched && report.relocalization.found) {
+    events_.push_back({report.stamp_ns, true, report.T_map_base, report.relocalization.message});
+  }
+}
 
 std::optional<FrameReport> SlamDriver::process(const RawCloud& cloud, std::size_t raw_bytes,
                                                const tf2::BufferCore& tf, std::string& why) {
@@ -42,10 +70,12 @@ std::optional<FrameReport> SlamDriver::process(const RawCloud& cloud, std::size_
   }
   if (!pipeline_) {
     pipeline_ = std::make_unique<Pipeline>(config_, *T_base_camera, std::move(initial_map_));
+    pipeline_->set_mode(mode_);
+    if (start_pose_) pipeline_->set_pose(start_pose_->first, start_pose_->second);
   }
   pipeline_->set_extrinsics(*T_base_camera);
   FrameReport report = pipeline_->process(cloud, *T_odom_base);
-  trajectory_.push_back({report.stamp_ns, report.T_map_base});
+  record(report);
   odometry_.push_back({report.stamp_ns, *T_odom_base});
   statistics_.add(frame_stats(report, pipeline_->map().size(), raw_bytes));
   return report;
@@ -54,8 +84,10 @@ std::optional<FrameReport> SlamDriver::process(const RawCloud& cloud, std::size_
 void SlamDriver::reset() {
   pipeline_.reset();
   initial_map_ = MapStore();
+  start_pose_.reset();
   trajectory_.clear();
   odometry_.clear();
+  events_.clear();
   statistics_ = RunStatistics();
   skipped_ = 0;
 }

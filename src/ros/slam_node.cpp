@@ -37,15 +37,17 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       images_(nh),
       timer_spinner_(1, &timer_queue_),
       diagnostics_(nh, pnh, pnh.getNamespace()) {
-  if (ros_config_.mode == "localization") {
-    throw ConfigError("ros/mode: \"localization\" is not available in this version");
-  }
   std::string map_log;
   MapStore initial = keeper_.load(map_log);
+  // A stored map to search: no map -> odom until the robot is found in it.
+  map_odom_known_ = initial.size() == 0 || pipeline_config_->pipeline.start == "origin";
+  tracking_ = map_odom_known_ ? "tracking" : "relocalizing";
+  mode_ = map_mode(ros_config_.mode, "ros/mode");
+  keeper_.set_read_only(mode_ == MapMode::kLocalization);
   driver_ = std::make_unique<SlamDriver>(
       pipeline_config_,
       FrameNames{ros_config_.map_frame, ros_config_.odom_frame, ros_config_.base_frame},
-      std::move(initial));
+      std::move(initial), mode_);
   path_.header.frame_id = ros_config_.map_frame;
   advertise();
   worker_ = std::thread(&SlamNode::work, this);
@@ -90,6 +92,10 @@ std::vector<std::string> SlamNode::input_topics() const {
 }
 
 void SlamNode::subscribe() {
+  initial_pose_sub_ = nh_.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
+      "initialpose", 1, [this](const geometry_msgs::PoseWithCovarianceStampedConstPtr& msg) {
+        guarded("/initialpose", [&] { on_initial_pose(msg); });
+      });
   if (ros_config_.input == "cloud") {
     cloud_sub_ = nh_.subscribe(ros_config_.cloud_topic, 2, &SlamNode::on_cloud, this);
     return;
@@ -135,6 +141,16 @@ void SlamNode::advertise() {
   path_pub_ = pnh_.advertise<nav_msgs::Path>("path", 1, true);
   save_srv_ = pnh_.advertiseService("save_map", &SlamNode::save_map, this);
   reset_srv_ = pnh_.advertiseService("reset", &SlamNode::reset, this);
+  localization_srv_ =
+      pnh_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+          "set_mode_localization",
+          [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+            return set_mode(MapMode::kLocalization, res);
+          });
+  mapping_srv_ = pnh_.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+      "set_mode_mapping", [this](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+        return set_mode(MapMode::kMapping, res);
+      });
 }
 
 void SlamNode::start_timers() {
@@ -232,10 +248,7 @@ void SlamNode::process(const Pending& frame) {
     ROS_WARN_THROTTLE(kWarnPeriodS, "slam_node: frame skipped: %s", why.c_str());
     return;
   }
-  {
-    const std::lock_guard<std::mutex> estimate(estimate_mutex_);
-    T_map_odom_ = driver_->pipeline()->T_map_odom();
-  }
+  update_estimate(&*report);
   const FrameStats& stats = driver_->statistics().frames().back();
   status_.processed(stats);
   publish(*report);
@@ -286,6 +299,14 @@ bool SlamNode::wait_for_transforms(const RawCloud& cloud) {
 void SlamNode::publish(const FrameReport& report) {
   const Pipeline& pipeline = *driver_->pipeline();
   const ros::Time stamp = to_ros_time(report.stamp_ns);
+  report_tracking(report);
+  landmarks_pub_.publish(landmark_markers(pipeline.map().all(), ros_config_.map_frame, stamp));
+  if (!report.localized) {
+    // Relocalising: the pose in the map is unknown; the clusters are placed by odometry.
+    clusters_pub_.publish(cluster_points(report, ros_config_.odom_frame, stamp));
+    return;
+  }
+  clusters_pub_.publish(cluster_points(report, ros_config_.map_frame, stamp));
   geometry_msgs::PoseWithCovarianceStamped pose;
   pose.header.stamp = stamp;
   pose.header.frame_id = ros_config_.map_frame;
@@ -304,8 +325,6 @@ void SlamNode::publish(const FrameReport& report) {
     path_.poses.erase(path_.poses.begin());
   }
   path_pub_.publish(path_);
-  clusters_pub_.publish(cluster_points(report, ros_config_.map_frame, stamp));
-  landmarks_pub_.publish(landmark_markers(pipeline.map().all(), ros_config_.map_frame, stamp));
 }
 
 void SlamNode::autosave() {
@@ -327,6 +346,7 @@ void SlamNode::broadcast_map_odom(const ros::TimerEvent&) {
     geometry_msgs::TransformStamped map_odom;
     {
       const std::lock_guard<std::mutex> lock(estimate_mutex_);
+      if (!map_odom_known_) return;  // not found in the stored map yet
       map_odom = tf2::eigenToTransform(T_map_odom_);
     }
     map_odom.header.stamp = now + ros::Duration(ros_config_.tf_tolerance);
@@ -355,7 +375,8 @@ void SlamNode::watch(const ros::WallTimerEvent&) {
 }
 
 std::string SlamNode::state() const {
-  return ros_config_.mode;
+  const std::lock_guard<std::mutex> lock(estimate_mutex_);
+  return std::string(mode_ == MapMode::kMapping ? "mapping" : "localization") + ", " + tracking_;
 }
 
 void SlamNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& out) {
@@ -371,6 +392,10 @@ void SlamNode::diagnose(diagnostic_updater::DiagnosticStatusWrapper& out) {
                  s.landmarks);
   }
   out.add("state", state());
+  {
+    const std::lock_guard<std::mutex> lock(estimate_mutex_);
+    if (!search_.empty()) out.add("relocalization", search_);
+  }
   out.add("input", ros_config_.input + ": " + join(input_topics()));
   out.addf("input rate (Hz)", "%.2f", s.input_hz);
   out.addf("processing rate (Hz)", "%.2f", s.processing_hz);
@@ -410,10 +435,7 @@ bool SlamNode::reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& r
   driver_->reset();
   keeper_.on_reset();
   status_.reset_frames();
-  {
-    const std::lock_guard<std::mutex> estimate(estimate_mutex_);
-    T_map_odom_ = Eigen::Isometry3d::Identity();
-  }
+  update_estimate(nullptr);
   path_.poses.clear();
   path_pub_.publish(path_);
   landmarks_pub_.publish(landmark_markers({}, ros_config_.map_frame, ros::Time::now()));

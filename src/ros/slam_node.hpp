@@ -3,7 +3,10 @@
 // frame to a worker thread that runs the pipeline, and publishes landmarks, clusters, pose and
 // path. A frame that arrives while the worker is busy replaces the waiting one (counted as
 // dropped), so a slow frame never blocks the callbacks. map -> odom is broadcast from a timer
-// (identity until the first estimate), /diagnostics from another, each on its own thread.
+// (identity until the first estimate; with a stored map to search, nothing until the robot is
+// found in it), /diagnostics from another, each on its own thread. Lifelong use: /initialpose
+// sets the pose, ~set_mode_localization and ~set_mode_mapping switch the mode (in localisation
+// mode the map is matched, never changed and never written).
 // Nothing the input does ends the node: every callback and the worker catch every exception,
 // count it and warn (throttled) with the reason.
 //
@@ -11,6 +14,7 @@
 #pragma once
 
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <image_transport/image_transport.h>
 #include <nav_msgs/Path.h>
 #include <ros/callback_queue.h>
@@ -86,6 +90,12 @@ class SlamNode {
   bool save_map(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res);
   bool reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res);
 
+  // Lifelong use (slam_node_lifelong.cpp).
+  void on_initial_pose(const geometry_msgs::PoseWithCovarianceStampedConstPtr& msg);
+  bool set_mode(MapMode mode, std_srvs::Trigger::Response& res);
+  void report_tracking(const FrameReport& report);
+  void update_estimate(const FrameReport* report);
+
   ros::NodeHandle nh_, pnh_;
   RosConfig ros_config_;
   Validated<PipelineConfig> pipeline_config_;
@@ -99,16 +109,20 @@ class SlamNode {
   std::unique_ptr<SlamDriver> driver_;
   nav_msgs::Path path_;
 
-  std::mutex estimate_mutex_;  // the worker's estimate and the tf timer
+  mutable std::mutex estimate_mutex_;  // the worker's estimate, the tf timer, the diagnostics
   Eigen::Isometry3d T_map_odom_ = Eigen::Isometry3d::Identity();
+  bool map_odom_known_ = true;  // false while no map -> odom is known (searching a stored map)
+  std::string tracking_ = "tracking";  // "tracking" or "relocalizing"
+  std::string search_ = "";            // the latest relocalisation search's account
+  MapMode mode_ = MapMode::kMapping;
 
   ros::Publisher landmarks_pub_, clusters_pub_, pose_pub_, path_pub_;
-  ros::Subscriber cloud_sub_, info_sub_;
+  ros::Subscriber cloud_sub_, info_sub_, initial_pose_sub_;
   image_transport::ImageTransport images_;
   image_transport::Subscriber depth_sub_, colour_sub_;
   std::unique_ptr<RgbdSync> sync_;
   std::mutex sync_mutex_;  // the image callbacks may run on several threads (nodelet)
-  ros::ServiceServer save_srv_, reset_srv_;
+  ros::ServiceServer save_srv_, reset_srv_, localization_srv_, mapping_srv_;
 
   ros::CallbackQueue timer_queue_;  // the timers run apart from the message callbacks
   ros::AsyncSpinner timer_spinner_;

@@ -1,5 +1,6 @@
 // When the node saves its map (MapKeeper): the autosave period, and after ~reset the earlier
-// session's file kept unless the user asked for it to be replaced.
+// session's file kept unless the user asked for it to be replaced; in localisation mode the file
+// never written.
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
@@ -113,6 +114,24 @@ TEST_F(MapKeeperTest, WithoutPathOrFrameNothingIsWritten) {
   MapKeeper keeper(path("map.db"), 1.0, false);
   EXPECT_NE(keeper.save_at_exit(nullptr).find("no frame"), std::string::npos);
   EXPECT_FALSE(fs::exists(path("map.db")));
+}
+
+TEST_F(MapKeeperTest, InLocalisationModeTheFileIsNeverWritten) {
+  const std::string file = path("map.db");
+  map_of(3).save(file);
+  const auto before = fs::last_write_time(file);
+  MapKeeper keeper(file, 1.0, false);
+  keeper.set_read_only(true);
+  const MapStore changed = map_of(5);
+  EXPECT_FALSE(keeper.autosave(changed, Clock::now() + seconds(10)));
+  EXPECT_THROW(keeper.save_requested(changed), MapFileError);
+  EXPECT_NE(keeper.save_at_exit(&changed).find("localisation"), std::string::npos);
+  EXPECT_EQ(landmarks_in(file), 3u);
+  EXPECT_EQ(fs::last_write_time(file), before);
+  // Back in mapping mode the saves write again.
+  keeper.set_read_only(false);
+  keeper.save_requested(changed);
+  EXPECT_EQ(landmarks_in(file), 5u);
 }
 
 }  // namespace
