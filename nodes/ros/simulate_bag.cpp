@@ -4,6 +4,7 @@
 #include "cli.hpp"
 #include "config_file.hpp"
 #include "json.hpp"
+#include "session_options.hpp"
 #include "signature_slam/io/trajectory_io.hpp"
 #include "signature_slam/ros/bag_writer.hpp"
 #include "signature_slam/sim/simulator.hpp"
@@ -20,7 +21,9 @@ const char* const kDescription =
     "base_link -> camera on /tf_static. --images writes depth (32FC1, m), colour (rgb8) and\n"
     "camera_info in place of the clouds (no labels). The ground-truth trajectory of the base in\n"
     "the map frame goes to --groundtruth (default FILE.bag with .groundtruth.txt), TUM format.\n"
-    "Stamps start at 1 s.";
+    "Stamps start at 1 s. A later session of the same room (same --seed): --start-phase F starts\n"
+    "it at fraction F of the loop with the odometry at the identity (a robot switched on anew),\n"
+    "--start-time S stamps it S seconds later.";
 
 constexpr StampNs kStart = 1'000'000'000;  // ns: tf treats a zero stamp as "latest"
 
@@ -30,6 +33,7 @@ struct Options {
   long frames = -1;
   bool images = false;
   std::string topic = "/camera/depth_registered/points";
+  cli::SessionOptions session;
   ros_glue::ImageTopics image_topics{"/camera/depth_registered/image_raw",
                                      "/camera/rgb/image_rect_color", "/camera/rgb/camera_info"};
 };
@@ -45,11 +49,12 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--depth-topic", o.image_topics.depth, "with --images")->capture_default_str();
   app.add_option("--colour-topic", o.image_topics.colour, "with --images")->capture_default_str();
   app.add_option("--info-topic", o.image_topics.info, "with --images")->capture_default_str();
+  cli::add_session_options(app, o.session);
 }
 
 int run(const Options& o) {
   const Validated<SimulatorConfig> config =
-      load_config<SimulatorConfig>(cli::config_source(o.config));
+      cli::with_session(*load_config<SimulatorConfig>(cli::config_source(o.config)), o.session);
   const std::string truth_path = !o.groundtruth.empty()
                                      ? o.groundtruth
                                      : o.out.substr(0, o.out.rfind(".bag")) + ".groundtruth.txt";

@@ -8,6 +8,7 @@
 
 #include "cli.hpp"
 #include "config_file.hpp"
+#include "session_options.hpp"
 #include "signature_slam/io/pcd_io.hpp"
 #include "signature_slam/io/trajectory_io.hpp"
 #include "signature_slam/sim/simulator.hpp"
@@ -16,12 +17,14 @@ namespace {
 
 constexpr const char* kDescription =
     "Writes a simulated Kinect sequence: frame_NNNNNN.pcd, groundtruth.txt, odometry.txt and\n"
-    "objects.txt into DIR.";
+    "objects.txt into DIR. A later session of the same room (same --seed): --start-phase F starts\n"
+    "it at fraction F of the loop with the odometry at the identity, --start-time S later.";
 
 struct Options {
   std::string out, config;
   unsigned long long seed = 1;
   long long frames = -1;
+  signature_slam::cli::SessionOptions session;
 };
 
 void write_objects(const std::string& path, const signature_slam::Scene& scene) {
@@ -40,7 +43,8 @@ void write_objects(const std::string& path, const signature_slam::Scene& scene) 
 int run(const Options& o) {
   using namespace signature_slam;
   const std::string& out_dir = o.out;
-  const Validated<SimulatorConfig> cfg = load_config<SimulatorConfig>(cli::config_source(o.config));
+  const Validated<SimulatorConfig> cfg =
+      cli::with_session(*load_config<SimulatorConfig>(cli::config_source(o.config)), o.session);
   Rng rng(static_cast<Rng::result_type>(o.seed));
   Simulator sim(cfg, rng);
   const auto limit = o.frames >= 0 ? static_cast<unsigned long long>(o.frames)
@@ -73,5 +77,6 @@ int main(int argc, char** argv) {
   signature_slam::cli::number(app, "--seed", o.seed, "random seed");
   signature_slam::cli::number(app, "--frames", o.frames,
                               "write only the first N frames (-1: laps x frames_per_lap)");
+  signature_slam::cli::add_session_options(app, o.session);
   return signature_slam::cli::run_tool(app, argc, argv, [&] { return run(o); });
 }
