@@ -122,7 +122,7 @@ if(NOT SIGNATURE_SLAM_CORE_ONLY)
   set_tests_properties(benchmark_smoke PROPERTIES TIMEOUT 600 ENVIRONMENT
                        "PATH=${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}:$ENV{PATH}")
   find_package(rostest REQUIRED)
-  foreach(launch images.test loop.test node.test nodelet.test robustness.test)
+  foreach(launch images.test loop.test node.test nodelet.test relocalize.test robustness.test)
     add_rostest(${PROJECT_SOURCE_DIR}/test/rostest/${launch}
                 DEPENDENCIES signature_slam_ros signature_slam_nodelet)
   endforeach()

@@ -13,10 +13,13 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <utility>
+#include <vector>
 
 #include "cli.hpp"
 #include "config_file.hpp"
 #include "json.hpp"
+#include "pose_text.hpp"
 #include "signature_slam/common/stopwatch.hpp"
 #include "signature_slam/eval/association_evaluation.hpp"
 #include "signature_slam/ros/cloud_msg.hpp"
@@ -36,10 +39,18 @@ const char* const kDescription =
     "(SQLite), the trajectory of the base in the map frame (TUM: t x y z qx qy qz qw), the\n"
     "odometry's dead reckoning (T_odom_base, TUM) and per-frame statistics (JSON). The last line\n"
     "is one JSON object with the run's figures; for clouds with a 'label' field (simulate_bag) it\n"
-    "has the association scores too (association_evaluation.hpp).";
+    "has the association scores too (association_evaluation.hpp).\n"
+    "Sessions: --load-map starts from a stored map, as ros/map_path does in the node (that file\n"
+    "is never written; --map writes the result). With a map the session first finds the robot\n"
+    "in it (pipeline/start relocalize; --start origin: the map's origin is the start), or starts\n"
+    "at --pose (map frame) with the standard deviations --pose-std. --mode localization\n"
+    "(ros/mode) matches landmarks without changing the map. Frames before the robot is found\n"
+    "have no pose and are not in the trajectory.";
 
 struct Options {
   std::string bag, config, input, map, trajectory, odometry, stats;
+  std::string load_map, mode, start, pose;
+  std::string pose_std = "0.1,0.05";  // m, rad
   // Topics override the YAML's when given (an empty colour topic means none).
   std::map<std::string, std::string> topics;
   std::map<std::string, CLI::Option*> given;
@@ -60,6 +71,13 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--trajectory", o.trajectory, "TUM trajectory of the base in the map frame");
   app.add_option("--odometry", o.odometry, "TUM dead reckoning of the odometry (T_odom_base)");
   app.add_option("--stats", o.stats, "per-frame statistics (JSON array)");
+  app.add_option("--load-map", o.load_map, "stored map to start from (SQLite; never written)");
+  app.add_option("--mode", o.mode, "mapping or localization (overrides ros/mode)")
+      ->check(CLI::IsMember({"mapping", "localization"}));
+  app.add_option("--start", o.start, "relocalize or origin (overrides pipeline/start)")
+      ->check(CLI::IsMember({"relocalize", "origin"}));
+  app.add_option("--pose", o.pose, "start pose in the map frame: X,Y,YAW or X,Y,Z,QX,QY,QZ,QW");
+  app.add_option("--pose-std", o.pose_std, "std of --pose: M,RAD")->capture_default_str();
 }
 
 struct Settings {
@@ -80,7 +98,22 @@ Settings read_settings(const Options& o) {
   topic("depth_topic", ros.depth_topic);
   topic("colour_topic", ros.colour_topic);
   topic("info_topic", ros.info_topic);
-  return Settings{load_pipeline_config(source), ros};
+  if (!o.mode.empty()) ros.mode = o.mode;
+  PipelineConfig pipeline = *load_pipeline_config(source);
+  if (!o.start.empty()) pipeline.pipeline.start = o.start;
+  return Settings{pipeline, ros};
+}
+
+// --pose with --pose-std as its covariance in map axes.
+std::pair<Eigen::Isometry3d, Eigen::Matrix<double, 6, 6>> start_pose(const Options& o) {
+  const Eigen::Isometry3d T = cli::parse_pose("--pose", o.pose);
+  const std::vector<double> sd = cli::numbers("--pose-std", o.pose_std);
+  if (sd.size() != 2 || sd[0] < 0.0 || sd[1] < 0.0)
+    throw std::invalid_argument("--pose-std takes M,RAD, both >= 0");
+  Eigen::Matrix<double, 6, 1> variance;
+  variance << sd[0] * sd[0], sd[0] * sd[0], sd[0] * sd[0], sd[1] * sd[1], sd[1] * sd[1],
+      sd[1] * sd[1];
+  return {T, variance.asDiagonal()};
 }
 
 std::string topics_of(const rosbag::Bag& bag) {
@@ -225,6 +258,11 @@ void write_stats(const std::string& path, const RunStatistics& stats) {
     row["matched"] = f.matched;
     row["absorbed"] = f.absorbed;
     row["gated"] = f.gated;
+    row["unmatched"] = f.unmatched;
+    row["localized"] = f.localized;
+    row["relocalized"] = f.relocalized;
+    row["lost"] = f.lost;
+    row["search"] = f.search;
     row["landmarks"] = f.landmarks;
     row["raw_bytes"] = f.raw_bytes;
     row["ms"] = f.ms;
@@ -254,6 +292,17 @@ cli::Json summary(const ros_glue::SlamDriver& driver, std::size_t map_bytes,
   out["compression_ratio"] =
       map_bytes ? static_cast<double>(stats.raw_bytes()) / static_cast<double>(map_bytes) : 0.0;
   out["ms"] = ms;
+  out["localized_frames"] = driver.trajectory().size();
+  std::size_t relocalized = 0;
+  cli::Json first = cli::Json::object();
+  for (const ros_glue::TrackingEvent& e : driver.events()) {
+    if (!e.relocalized) continue;
+    if (relocalized++ == 0)
+      first = {{"stamp", static_cast<double>(e.stamp_ns) * 1e-9}, {"message", e.message}};
+  }
+  out["relocalizations"] = relocalized;
+  out["first_relocalization"] = first;
+  out["tracking_lost"] = driver.events().size() - relocalized;
   if (scorer) {
     const AssociationScores& a = scorer->scores();
     out["association"] = {{"precision", a.precision()},
@@ -292,9 +341,21 @@ int run(const Options& options) {
     throw std::runtime_error(options.bag + " has no messages on " + *topic +
                              "; its topics: " + topics_of(bag));
   }
-  ros_glue::SlamDriver driver(settings.pipeline, {settings.ros->map_frame,
-                                                  settings.ros->odom_frame,
-                                                  settings.ros->base_frame});
+  if (settings.ros->mode == "localization" && !options.map.empty() && !options.load_map.empty() &&
+      std::filesystem::weakly_canonical(options.map) ==
+          std::filesystem::weakly_canonical(options.load_map)) {
+    throw std::invalid_argument("--map: localization mode never writes the map it loaded");
+  }
+  MapStore initial;
+  if (!options.load_map.empty()) initial = MapStore::load(options.load_map);
+  ros_glue::SlamDriver driver(
+      settings.pipeline,
+      {settings.ros->map_frame, settings.ros->odom_frame, settings.ros->base_frame},
+      std::move(initial), map_mode(settings.ros->mode, "ros/mode"));
+  if (!options.pose.empty()) {
+    const auto [T, covariance] = start_pose(options);
+    driver.set_pose(T, covariance);
+  }
   BagRun bag_run(bag, driver);
   if (settings.ros->input == "images") {
     run_images(bag, settings.ros, bag_run);

@@ -1,0 +1,234 @@
+#!/usr/bin/python3
+"""The evaluation of lifelong use: a first session maps the room loop; second sessions
+start at 8 phases around the loop, odometry from the identity, 100 s later, against its map
+(process_bag --load-map). Per phase: when and how accurately the robot was found, whether a
+relocalisation was ever wrong, the ATE of both sessions in the one map frame against the first's
+alone, the landmarks after the second session against the first's, and the same session in
+localisation mode (map file unchanged, ATE against mapping mode). A session in another room
+must never be relocalised. Writes its section of BENCHMARKS.md.
+
+Run through `scripts/benchmark --sessions` (which builds first and puts the tools on PATH)."""
+import argparse
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+import numpy
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import benchmark as bench  # noqa: E402
+
+BEGIN = "<!-- scripts/benchmark --sessions: begin (generated; do not edit by hand) -->"
+END = "<!-- scripts/benchmark --sessions: end -->"
+
+FIRST = {"seed": 11, "simulator": {"layout": "one_room", "laps": 3, "frames_per_lap": 100}}
+SECOND = {"layout": "one_room", "laps": 1, "frames_per_lap": 100}
+# Another room: the same generator, other objects (seed), driven 20 s.
+OTHER = {"seed": 13, "simulator": {"layout": "one_room", "laps": 2, "frames_per_lap": 100}}
+PHASES = [k / 8 for k in range(8)]
+QUICK = {"width": 160, "height": 120}
+FRAME_RATE = 10.0  # Hz, the simulator's default
+TARGET_SECONDS = 5.0
+WRONG_M = 0.5
+
+
+SIZE = {}  # --size WxH: the camera resolution of every session
+
+
+def simulate(name, seed, sim, work, quick, extra=()):
+    sim = dict(sim, **(QUICK if quick else SIZE))
+    if quick:
+        sim["frames_per_lap"] = min(sim["frames_per_lap"], 30)
+    config = os.path.join(work, f"{name}.simulator.yaml")
+    text = bench.yaml_of({"simulator": sim}) + f"# simulate_bag --seed {seed} {' '.join(extra)}\n"
+    if not os.path.exists(config) or open(config).read() != text:
+        with open(config, "w") as f:
+            f.write(text)
+    bag = os.path.join(work, f"{name}.bag")
+    if not os.path.exists(bag) or os.path.getmtime(bag) < os.path.getmtime(config) - 1:
+        bench.run(["simulate_bag", "--out", bag, "--config", config, "--seed", str(seed)] + list(extra))
+    return bag, bag[:-4] + ".groundtruth.txt"
+
+
+def process(bag, work, tag, extra):
+    config = os.path.join(work, f"{tag}.config.yaml")
+    with open(os.path.join(bench.ROOT, "config", "default.yaml")) as src, open(config, "w") as f:
+        f.write(src.read())
+    files = {k: os.path.join(work, f"{tag}.{k}") for k in ("est.txt", "odom.txt", "stats.json")}
+    summary = bench.run(["process_bag", "--bag", bag, "--config", config,
+                         "--trajectory", files["est.txt"], "--odometry", files["odom.txt"],
+                         "--stats", files["stats.json"]] + list(extra), stderr=subprocess.DEVNULL)
+    with open(files["stats.json"]) as f:
+        frames = json.load(f)
+    return summary, files, frames
+
+
+def landmark_count(db):
+    return bench.run(["map_tool", "info", db])["landmarks"]
+
+
+def export(db):
+    return subprocess.run(["map_tool", "export", db, "--format", "csv"], check=True,
+                          stdout=subprocess.PIPE, text=True).stdout
+
+
+def yaw_of(T):
+    return math.atan2(T[1, 0], T[0, 0])
+
+
+def pose_at(poses, stamp):
+    best = min(poses, key=lambda p: abs(p[0] - stamp))
+    return best[1] if abs(best[0] - stamp) < 1e-3 else None
+
+
+def concatenate(paths, out):
+    with open(out, "w") as f:
+        for path in paths:
+            f.writelines(line for line in open(path) if line.strip() and not line.startswith("#"))
+    return out
+
+
+def relocalizations(frames, est, truth, T_map_world):
+    """(seconds after the first frame, position error m, heading error deg) per relocalisation."""
+    t0 = frames[0]["stamp"]
+    out = []
+    for f in frames:
+        if not f["relocalized"]:
+            continue
+        T_est = pose_at(est, f["stamp"])
+        T_true = T_map_world @ pose_at(truth, f["stamp"])
+        d = numpy.linalg.inv(T_true) @ T_est
+        out.append((f["stamp"] - t0, float(numpy.linalg.norm(T_est[:3, 3] - T_true[:3, 3])),
+                    abs(math.degrees(yaw_of(d)))))
+    return out
+
+
+def second_session(k, phase, first, work, quick):
+    """The second session at `phase` in mapping and in localisation mode."""
+    name = f"second_{k}"
+    bag, gt = simulate(name, FIRST["seed"], SECOND, work, quick,
+                       ["--start-phase", str(phase), "--start-time", "100"])
+    row = {"phase": phase}
+    truth = bench.read_tum(gt)
+    for mode in ("mapping", "localization"):
+        tag = f"{name}.{mode}"
+        extra = ["--load-map", first["db"], "--mode", mode]
+        if mode == "mapping":
+            extra += ["--map", os.path.join(work, f"{tag}.db")]
+        summary, files, frames = process(bag, work, tag, extra)
+        est = bench.read_tum(files["est.txt"]) if os.path.getsize(files["est.txt"]) else []
+        found = relocalizations(frames, est, truth, first["T_map_world"]) if est else []
+        both = bench.evaluate(concatenate([first["gt"], gt], os.path.join(work, f"{tag}.gt_both.txt")),
+                              concatenate([first["est"], files["est.txt"]],
+                                          os.path.join(work, f"{tag}.est_both.txt")))
+        row[mode] = {"found": found, "ate_both": both["ate"]["rmse"],
+                     "localized_frames": summary["localized_frames"], "frames": summary["frames"]}
+        if mode == "mapping":
+            row[mode]["landmarks"] = landmark_count(os.path.join(work, f"{tag}.db"))
+    return row
+
+
+def other_room(first, work, quick):
+    bag, _ = simulate("other_room", OTHER["seed"], OTHER["simulator"], work, quick,
+                      ["--start-phase", "0.25", "--start-time", "100"])
+    summary, _, frames = process(bag, work, "other_room", ["--load-map", first["db"]])
+    return {"frames": summary["frames"], "seconds": (frames[-1]["stamp"] - frames[0]["stamp"]),
+            "relocalizations": summary["relocalizations"]}
+
+
+def report(first, rows, other, load):
+    lines = [f"Generated by `scripts/benchmark --sessions` on {time.strftime('%Y-%m-%d')} (load average "
+             f"at start {load:.1f}); config/default.yaml throughout. First session: the room_loop "
+             f"(seed {FIRST['seed']}, 3 laps of 100 frames), {first['landmarks']} landmarks, EKF ATE "
+             f"{first['ate']:.3f} m. Second sessions: one lap of 100 frames from each phase, odometry "
+             "from the identity, 100 s later, with `--load-map` (pose error against the truth in the "
+             "first session's map frame at the frame of the relocalisation).", "",
+             "| phase | found after (s) | pose error at it (m, deg) | relocalisations | wrong (> 0.5 m) | "
+             "ATE both / first alone | landmarks / first's | localisation: ATE both / mapping's |",
+             "|---|---|---|---|---|---|---|---|"]
+    in_time = wrong = 0
+    for r in rows:
+        m, loc = r["mapping"], r["localization"]
+        found = m["found"]
+        first_found = found[0] if found else None
+        bad = sum(1 for _, e, _ in found if e > WRONG_M)
+        wrong += bad
+        ok = first_found and first_found[0] <= TARGET_SECONDS and first_found[1] <= 0.10 \
+            and first_found[2] <= 3.0
+        in_time += bool(ok)
+        lines.append(
+            f"| {r['phase']:.3f} | {first_found[0]:.1f} | {first_found[1]:.3f}, {first_found[2]:.2f} | "
+            if first_found else f"| {r['phase']:.3f} | never | - | ")
+        lines[-1] += (f"{len(found)} | {bad} | {m['ate_both'] / first['ate']:.2f} | "
+                      f"{m['landmarks'] / first['landmarks']:.2f} | {loc['ate_both'] / m['ate_both']:.2f} |")
+    lines += ["", f"Relocalised within {TARGET_SECONDS:.0f} s with error <= 0.10 m and <= 3 deg: "
+              f"{in_time} of {len(rows)} (target >= 7 of 8); wrong relocalisations: {wrong} (target 0). "
+              f"Another room (seed {OTHER['seed']}, {other['seconds']:.0f} s against this map): "
+              f"{other['relocalizations']} relocalisations (target 0). Localisation mode left the map file's "
+              f"export {'unchanged' if first['unchanged'] else 'CHANGED'} after {len(rows)} runs.", ""]
+    return lines
+
+
+def write_benchmarks(lines):
+    path = os.path.join(bench.ROOT, "BENCHMARKS.md")
+    text = open(path).read()
+    block = "\n".join([BEGIN, ""] + lines + [END])
+    if BEGIN in text:
+        head, rest = text.split(BEGIN, 1)
+        text = head + block + rest.split(END, 1)[1]
+    else:
+        text = text.rstrip() + "\n\n## Lifelong use: relocalisation, localisation mode, sessions " \
+                               "(scripts/benchmark --sessions)\n\n" + block + "\n"
+    with open(path, "w") as f:
+        f.write(text)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--work", default=os.path.join(bench.ROOT, "build", "benchmark_sessions"))
+    parser.add_argument("--quick", action="store_true",
+                        help="tiny sequences, two phases, no BENCHMARKS.md update (smoke test)")
+    parser.add_argument("--keep-first", action="store_true",
+                        help="reuse the first session's map and trajectory from an earlier run")
+    parser.add_argument("--phases", type=int, default=len(PHASES), help="run the first N phases only")
+    parser.add_argument("--size", help="camera resolution WxH (default: the simulator's 640x480)")
+    args = parser.parse_args()
+    if args.size:
+        width, height = map(int, args.size.split("x"))
+        SIZE.update(width=width, height=height)
+    os.makedirs(args.work, exist_ok=True)
+    load = os.getloadavg()[0]
+    started = time.time()
+    bag, gt = simulate("first", FIRST["seed"], FIRST["simulator"], args.work, args.quick)
+    db = os.path.join(args.work, "first.db")
+    files = {"est.txt": os.path.join(args.work, "first.est.txt")}
+    if not (args.keep_first and os.path.exists(db) and os.path.exists(files["est.txt"])):
+        _, files, _ = process(bag, args.work, "first", ["--map", db])
+    truth = bench.read_tum(gt)
+    first = {"db": db, "gt": gt, "est": files["est.txt"], "landmarks": landmark_count(db),
+             "ate": bench.evaluate(gt, files["est.txt"])["ate"]["rmse"],
+             # The first session's map frame is its base's first true pose.
+             "T_map_world": numpy.linalg.inv(truth[0][1])}
+    before = export(db)
+    rows = []
+    for k, phase in enumerate(PHASES[::4] if args.quick else PHASES[:args.phases]):
+        rows.append(second_session(k, phase, first, args.work, args.quick))
+        m = rows[-1]["mapping"]
+        print(f"benchmark: phase {phase:.3f}: found {m['found'][:1]}, ATE both {m['ate_both']:.3f} m",
+              file=sys.stderr)
+    first["unchanged"] = export(db) == before
+    other = other_room(first, args.work, args.quick)
+    lines = report(first, rows, other, load)
+    print("\n".join(lines))
+    if not first["unchanged"]:
+        sys.exit("benchmark: localisation mode changed the map file")
+    if not args.quick:
+        write_benchmarks(lines)
+    print(f"benchmark: sessions took {time.time() - started:.0f} s", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
