@@ -39,9 +39,13 @@ set(SIGNATURE_SLAM_CORE_SOURCES
   src/matching/map_codec.cpp
   src/matching/map_file.cpp
   src/matching/map_load.cpp
+  src/matching/map_merge.cpp
   src/matching/map_sqlite.cpp
   src/matching/map_store.cpp
+  src/matching/relocalization.cpp
+  src/matching/relocalization_fit.cpp
   src/pipeline/pipeline.cpp
+  src/pipeline/pipeline_relocalize.cpp
   src/pipeline/pose_covariance.cpp
   src/pipeline/run_statistics.cpp
   src/sampler/cluster_draws.cpp

@@ -1,7 +1,8 @@
-// map_tool: inspect and export a landmark map file.
+// map_tool: inspect, export and merge landmark map files.
 //
 //   map_tool info FILE                                   summary; last line is one JSON object
 //   map_tool export FILE --format csv|json [--out FILE]  every landmark's signature
+//   map_tool merge A B --out C [--transform ...] [--config YAML]  B merged into A's frame
 #include <sys/stat.h>
 
 #include <cstdio>
@@ -13,6 +14,7 @@
 
 #include "cli.hpp"
 #include "json.hpp"
+#include "map_merge_tool.hpp"
 #include "signature_slam/display/colour_display.hpp"
 #include "signature_slam/matching/map_store.hpp"
 
@@ -28,7 +30,13 @@ constexpr const char* kDescription =
     "bytes_per_landmark, schema_version, colour_bins, next_id, bbox); export writes every\n"
     "landmark (id, stamps in ns, observations, weight, mean in m, covariance upper triangle in\n"
     "m^2, lambda, colour probabilities; JSON also display_rgb in [0, 1], the colour rviz shows)\n"
-    "to stdout or --out.";
+    "to stdout or --out.\n"
+    "merge writes to C the landmarks of A and of B moved into A's frame: one seen in both is\n"
+    "merged, one seen in only one is kept. The transform T_A_B is --transform (planar x, y, yaw\n"
+    "or a 6-DoF pose, in m and rad) or, by default, found by the relocalisation search of B's\n"
+    "landmarks in A (the sections decision, relocalization, ekf/pose_model and\n"
+    "pipeline/map_landmark_std of --config); without a consistent transform it refuses (exit\n"
+    "1). A merge of a map with itself writes A unchanged. The last line is one JSON object.";
 
 // Shortest text that reads back as the same float (9 significant digits).
 std::string num(double v) {
@@ -148,7 +156,16 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::IsMember({"csv", "json"}));
   export_cmd->add_option("--out", out, "file to write (default: stdout)");
+  cli::MergeOptions merge;
+  CLI::App* merge_cmd = app.add_subcommand("merge", "B's landmarks merged into A, written to C");
+  merge_cmd->add_option("A", merge.a, "map file, the frame of the result")->required();
+  merge_cmd->add_option("B", merge.b, "map file merged into A")->required();
+  merge_cmd->add_option("--out", merge.out, "map file to write")->required();
+  merge_cmd->add_option("--transform", merge.transform,
+                        "T_A_B: X,Y,YAW or X,Y,Z,QX,QY,QZ,QW (m, rad); default: searched");
+  merge_cmd->add_option("--config", merge.config, "YAML parameter file (default: the defaults)");
   return cli::run_tool(app, argc, argv, [&] {
+    if (merge_cmd->parsed()) return cli::merge(merge);
     return info_cmd->parsed() ? info(path) : export_map(path, format, out);
   });
 }
