@@ -1,6 +1,6 @@
 # The ROS-free libraries, one folder per module in src/ and include/signature_slam/:
-#  - signature_slam_core: what a user links to do SLAM (common, io, features, sampler, matching,
-#    ekf, pipeline, display). Public headers need only Eigen; PCL, SQLite, yaml-cpp, libpng stay
+#  - signature_slam_core: what a user links to do SLAM (common, io, features, segmentation,
+#    sampler, matching, ekf, pipeline, display). Public headers need only Eigen; PCL, SQLite, yaml-cpp, libpng stay
 #    private (PCL headers only in features/filters.cpp and io/pcd_io.cpp).
 #  - signature_slam_sim: the simulated Kinect sequences (sim).
 #  - signature_slam_eval: metrics, association scoring, scene evaluation and the PCL reference
@@ -46,7 +46,10 @@ set(SIGNATURE_SLAM_CORE_SOURCES
   src/sampler/predictive_cache.cpp
   src/sampler/sampler.cpp
   src/sampler/score.cpp
-  src/sampler/split_merge.cpp)
+  src/sampler/split_merge.cpp
+  src/segmentation/cells.cpp
+  src/segmentation/regions.cpp
+  src/segmentation/segmenter.cpp)
 
 set(SIGNATURE_SLAM_SIM_SOURCES
   src/sim/camera.cpp
@@ -60,6 +63,7 @@ set(SIGNATURE_SLAM_SIM_SOURCES
 set(SIGNATURE_SLAM_EVAL_SOURCES
   src/eval/association_evaluation.cpp
   src/eval/clustering_metrics.cpp
+  src/eval/lccp_reference.cpp
   src/eval/pcl_reference.cpp
   src/eval/scene_evaluation.cpp
   src/eval/trajectory_alignment.cpp

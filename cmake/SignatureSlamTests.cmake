@@ -59,6 +59,7 @@ signature_slam_unit_test(sampler/test_cluster_model)
 signature_slam_unit_test(sampler/test_partition_posterior)
 signature_slam_unit_test(sampler/test_sampler signature_slam_eval)
 signature_slam_unit_test(sampler/test_split_merge)
+signature_slam_unit_test(segmentation/test_segmentation signature_slam_sim signature_slam_eval)
 signature_slam_unit_test(sim/test_simulator signature_slam_sim)
 signature_slam_unit_test(sim/test_simulator_sequence signature_slam_sim)
 

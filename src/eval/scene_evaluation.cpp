@@ -30,9 +30,13 @@ std::int64_t majority(const std::map<std::int64_t, int>& votes) {
   return best;
 }
 
+// The voxel of a point exactly as the feature stage (and pcl::VoxelGrid) computes it, in float:
+// floor(p * (1 / leaf)). A double division puts about 0.5 % of a Kinect frame's points (whole
+// quantised depth levels on a cell boundary) in another voxel than the one the pipeline used.
 std::int64_t voxel_key(const float* p, double leaf) {
-  const auto cell = [leaf](float v) {
-    return static_cast<std::int64_t>(std::floor(static_cast<double>(v) / leaf)) + (1 << 20);
+  const float inv_leaf = 1.0f / static_cast<float>(leaf);
+  const auto cell = [inv_leaf](float v) {
+    return static_cast<std::int64_t>(std::floor(v * inv_leaf)) + (1 << 20);
   };
   return (cell(p[0]) << 42) | (cell(p[1]) << 21) | cell(p[2]);
 }
@@ -58,22 +62,36 @@ SceneScores evaluate_scene(const RawCloud& cloud, const FeatureResult& features,
                            const std::vector<ClusterSummary>& clusters, double leaf,
                            const std::function<std::int64_t(std::uint32_t)>& object_of,
                            const std::function<bool(std::int64_t)>& keep) {
-  if (cloud.labels.size() != cloud.size()) {
-    throw std::invalid_argument("evaluate_scene: the cloud has no label per point");
-  }
   if (features.point_of_raw.size() != cloud.size()) {
     throw std::invalid_argument("evaluate_scene: features do not belong to this cloud");
   }
-  if (!(leaf > 0.0)) throw std::invalid_argument("evaluate_scene: leaf must be > 0");
   const std::vector<std::int64_t> cluster_of_row = cluster_of_rows(features, clusters);
+  std::vector<std::int64_t> label_of_point(cloud.size(), kDropped);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const std::int32_t row = features.point_of_raw[i];
+    if (row >= 0) label_of_point[i] = cluster_of_row[static_cast<std::size_t>(row)];
+  }
+  return evaluate_point_labels(cloud, label_of_point, leaf, object_of, keep);
+}
+
+SceneScores evaluate_point_labels(const RawCloud& cloud,
+                                  const std::vector<std::int64_t>& label_of_point, double leaf,
+                                  const std::function<std::int64_t(std::uint32_t)>& object_of,
+                                  const std::function<bool(std::int64_t)>& keep) {
+  if (cloud.labels.size() != cloud.size()) {
+    throw std::invalid_argument("evaluate_scene: the cloud has no label per point");
+  }
+  if (label_of_point.size() != cloud.size()) {
+    throw std::invalid_argument("evaluate_scene: one predicted label per point is needed");
+  }
+  if (!(leaf > 0.0)) throw std::invalid_argument("evaluate_scene: leaf must be > 0");
   std::unordered_map<std::int64_t, VoxelVotes> voxels;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const float* p = &cloud.xyz[3 * i];
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) continue;
     VoxelVotes& votes = voxels[voxel_key(p, leaf)];
     votes.truth[object_of(cloud.labels[i])]++;
-    const std::int32_t row = features.point_of_raw[i];
-    votes.predicted[row < 0 ? kDropped : cluster_of_row[static_cast<std::size_t>(row)]]++;
+    votes.predicted[label_of_point[i]]++;
   }
   std::vector<std::int64_t> truth;
   std::vector<std::int64_t> predicted;

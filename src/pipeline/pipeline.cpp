@@ -71,6 +71,7 @@ Pipeline::Pipeline(const PipelineConfig& config, const Eigen::Isometry3d& T_base
     : config_(validated(config)),
       rng_(static_cast<Rng::result_type>(config.pipeline.seed)),
       features_(config.features),
+      segmenter_(config.segmentation, config.features.leaf),
       sampler_(config.sampler),
       map_(std::move(map)),
       decision_(config.decision, map_),
@@ -89,6 +90,10 @@ FrameReport Pipeline::process(const RawCloud& cloud, const Eigen::Isometry3d& T_
   watch = Stopwatch();
   report.features = features_.extract(cloud, T_map_camera);  // Algorithm 2, lines 2-3
   report.ms.features = watch.ms();
+
+  watch = Stopwatch();
+  report.segmentation = segmenter_.segment(cloud, report.features);  // docs/model.md section 1b
+  report.ms.segmentation = watch.ms();
 
   watch = Stopwatch();
   FrameResult clustering = sampler_.step(report.features.obs, rng_);  // line 4

@@ -18,12 +18,13 @@ void PipelineOptions::validate() const {
 }
 
 std::vector<std::string> PipelineConfig::sections() {
-  return {FeaturesConfig::kSection, SamplerConfig::kSection, DecisionConfig::kSection,
-          EkfConfig::kSection, PipelineOptions::kSection};
+  return {FeaturesConfig::kSection, SegmentationConfig::kSection, SamplerConfig::kSection,
+          DecisionConfig::kSection, EkfConfig::kSection,          PipelineOptions::kSection};
 }
 
 void PipelineConfig::validate() const {
   features.validate();
+  segmentation.validate();
   sampler.validate();
   decision.validate();
   ekf.validate();
@@ -33,6 +34,7 @@ void PipelineConfig::validate() const {
 PipelineConfig load_pipeline_config(const ParamSource& source) {
   PipelineConfig config;
   load_config(source, config.features);
+  load_config(source, config.segmentation);
   load_config(source, config.sampler);
   load_config(source, config.decision);
   load_config(source, config.ekf);

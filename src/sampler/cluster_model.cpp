@@ -57,12 +57,55 @@ void ClusterStats::remove(const Eigen::Vector3d& s, const SparseColour& c, doubl
   angle_sum_ = n_ == 0 ? 0.0 : angle_sum_ - a;
 }
 
+void ClusterStats::add(const ClusterStats& block) {
+  if (block.n_ == 0) return;
+  const double na = n_;
+  const double nb = block.n_;
+  const Eigen::Vector3d offset = block.mean_ - mean_;
+  n_ += block.n_;
+  mean_ += (nb / n_) * offset;
+  scatter_.noalias() += block.scatter_ + (na * nb / n_) * offset * offset.transpose();
+  for (std::size_t j = 0; j < block.colour_.size(); ++j) colour_[j] += block.colour_[j];
+  colour_total_ += block.colour_total_;
+  angle_sum_ += block.angle_sum_;
+}
+
+void ClusterStats::remove(const ClusterStats& block) {
+  if (block.n_ == 0) return;
+  if (n_ < block.n_) throw std::logic_error("ClusterStats::remove: block larger than cluster");
+  if (n_ == block.n_) {
+    mean_.setZero();
+    scatter_.setZero();
+    angle_sum_ = 0.0;
+  } else {
+    // The inverse of add: the remaining mean, then their scatter without the pooling term.
+    const double rest = n_ - block.n_;
+    const Eigen::Vector3d remaining = (n_ * mean_ - block.n_ * block.mean_) / rest;
+    const Eigen::Vector3d offset = block.mean_ - remaining;
+    scatter_.noalias() -= block.scatter_ + (rest * block.n_ / n_) * offset * offset.transpose();
+    mean_ = remaining;
+    angle_sum_ -= block.angle_sum_;
+  }
+  n_ -= block.n_;
+  for (std::size_t j = 0; j < block.colour_.size(); ++j) colour_[j] -= block.colour_[j];
+  colour_total_ -= block.colour_total_;
+}
+
 void ClusterStats::restore(const Moments& before, const SparseColour& c) {
   n_ = before.n;
   mean_ = before.mean;
   scatter_ = before.scatter;
   angle_sum_ = before.angle_sum;
   for (int i = 0; i < c.nonzero; ++i) add_colour(c.bins[i], c.counts[i]);
+}
+
+void ClusterStats::restore(const Moments& before, const ClusterStats& block) {
+  n_ = before.n;
+  mean_ = before.mean;
+  scatter_ = before.scatter;
+  angle_sum_ = before.angle_sum;
+  for (std::size_t j = 0; j < block.colour_.size(); ++j) colour_[j] += block.colour_[j];
+  colour_total_ += block.colour_total_;
 }
 
 void ClusterStats::add_colour(int bin, int count) {
@@ -153,9 +196,9 @@ double log_predictive(const ClusterPosterior& post, const Eigen::Vector3d& s,
 }
 
 namespace {
-// log Gamma_3(x), the multivariate gamma function in d = 3.
+// log Gamma_3(x), the multivariate gamma function in d = 3: d (d - 1) / 4 ln pi + sum_j lgamma.
 double log_gamma3(double x) {
-  return 0.75 * kLogPi + std::lgamma(x) + std::lgamma(x - 0.5) + std::lgamma(x - 1.0);
+  return 1.5 * kLogPi + std::lgamma(x) + std::lgamma(x - 0.5) + std::lgamma(x - 1.0);
 }
 
 double log_det(const Eigen::Matrix3d& spd) {

@@ -12,6 +12,7 @@ namespace {
 constexpr double kMaxCoordinate = 1e4;  // m
 constexpr double kMaxAngle = 1e6;       // angle sums stay finite
 constexpr int kMaxColourK = 1000;       // counts per colour signature
+constexpr std::uint32_t kNone = 0xffffffffu;
 
 struct Refuse {
   const char* caller;
@@ -36,6 +37,57 @@ void check_colour(const Observations& obs, const Refuse& refuse) {
   }
 }
 
+// The units of assignment: the points of each segment (all points alone without segments), in
+// the order of their first points, with their statistics and new-cluster terms.
+void prepare_units(const Observations& obs, const SamplerConfig& config, PredictiveTables& tables,
+                   Frame& frame) {
+  const std::size_t n = frame.n_points;
+  std::vector<std::uint32_t> unit_of_segment(obs.segment.empty() ? 0 : n, kNone);
+  std::vector<std::uint32_t> unit_of_point(n);
+  std::vector<std::uint32_t> sizes;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t& unit = obs.segment.empty()
+                              ? unit_of_point[i]
+                              : unit_of_segment[static_cast<std::size_t>(obs.segment[i])];
+    if (obs.segment.empty() || unit == kNone) {
+      unit = static_cast<std::uint32_t>(sizes.size());
+      sizes.push_back(0);
+    }
+    unit_of_point[i] = unit;
+    ++sizes[unit];
+  }
+  frame.n_units = sizes.size();
+  frame.unit_begin.assign(frame.n_units + 1, 0);
+  for (std::size_t u = 0; u < frame.n_units; ++u)
+    frame.unit_begin[u + 1] = frame.unit_begin[u] + sizes[u];
+  frame.unit_points.resize(n);
+  std::vector<std::uint32_t> next(frame.unit_begin.begin(), frame.unit_begin.end() - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    frame.unit_points[next[unit_of_point[i]]++] = static_cast<std::uint32_t>(i);
+  frame.unit_stats.assign(frame.n_units, ClusterStats(frame.colour_bins));
+  frame.unit_log_coef.assign(frame.n_units, 0.0);
+  frame.unit_log_new.resize(frame.n_units);
+  bool blocks = false;
+  for (std::size_t u = 0; u < frame.n_units; ++u) {
+    for (std::uint32_t r = frame.unit_begin[u]; r < frame.unit_begin[u + 1]; ++r) {
+      const std::uint32_t i = frame.unit_points[r];
+      frame.unit_stats[u].add(Eigen::Vector3d(frame.position(i)), frame.colour(i), frame.angles[i]);
+      frame.unit_log_coef[u] += frame.log_coef[i];
+    }
+    blocks = blocks || frame.unit_size(u) > 1;
+  }
+  if (blocks)
+    tables.reserve_marginal_norms(config.prior(), static_cast<std::size_t>(config.M) + n + 1);
+  const double log_alpha = std::log(config.alpha);
+  const ClusterPrior prior = config.prior();
+  for (std::size_t u = 0; u < frame.n_units; ++u) {
+    const std::uint32_t b = frame.unit_size(u);
+    frame.unit_log_new[u] = b == 1 ? frame.log_new[frame.first_point(u)]
+                                   : log_alpha + std::lgamma(static_cast<double>(b)) +
+                                         log_marginal(prior, frame.unit_stats[u], tables);
+  }
+}
+
 }  // namespace
 
 void check_observations(const Observations& obs, const char* caller) {
@@ -51,6 +103,13 @@ void check_observations(const Observations& obs, const char* caller) {
   refuse(n == 0 || obs.angles.minCoeff() >= 0.0, "angles must be >= 0");
   refuse(n == 0 || obs.angles.maxCoeff() <= kMaxAngle, "angles must be <= 1e6");
   if (obs.has_colour()) check_colour(obs, refuse);
+  refuse(obs.segment.empty() || obs.segment.size() == obs.size(),
+         "segment has " + std::to_string(obs.segment.size()) + " entries for " + std::to_string(n) +
+             " points");
+  for (std::size_t i = 0; i < obs.segment.size(); ++i) {
+    refuse(obs.segment[i] >= 0 && static_cast<std::size_t>(obs.segment[i]) < obs.size(),
+           "segment of point " + std::to_string(i) + " must be in [0, " + std::to_string(n) + ")");
+  }
 }
 
 void prepare_frame(const Observations& obs, const SamplerConfig& config, PredictiveTables& tables,
@@ -103,6 +162,7 @@ void prepare_frame(const Observations& obs, const SamplerConfig& config, Predict
         log_alpha + prior_cache.log_predictive(frame.position(i), frame.colour(i), frame.angles[i],
                                                empty.colour(), tables);
   }
+  prepare_units(obs, config, tables, frame);
 }
 
 }  // namespace signature_slam::detail

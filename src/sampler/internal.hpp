@@ -22,6 +22,20 @@ struct Frame {
   std::vector<double> log_new;       // log alpha + log p(x_n | G0), without the coefficient
   std::vector<double> log_coef;      // log k_c! / prod c_j! per point (0 without colour)
   const PredictiveTables* tables = nullptr;
+  // Units of assignment (docs/model.md section 1b): one per segment, or one per point when the
+  // frame has no segments. The points of unit u are unit_points[unit_begin[u] ..
+  // unit_begin[u + 1]), increasing; units are ordered by their first point.
+  std::size_t n_units = 0;
+  std::vector<std::uint32_t> unit_begin;  // n_units + 1
+  std::vector<std::uint32_t> unit_points;
+  std::vector<ClusterStats> unit_stats;  // the unit's points alone
+  std::vector<double> unit_log_new;      // log alpha + lgamma(b) + log f(B): a new cluster
+  std::vector<double> unit_log_coef;     // sum of its points' log_coef
+
+  std::uint32_t unit_size(std::size_t u) const { return unit_begin[u + 1] - unit_begin[u]; }
+  std::uint32_t first_point(std::size_t u) const { return unit_points[unit_begin[u]]; }
+  /// m, the centre of unit u: its mean position.
+  const Eigen::Vector3d& unit_centre(std::size_t u) const { return unit_stats[u].mean(); }
 
   SparseColour colour(std::size_t n) const {
     if (colour_bins == 0) return SparseColour{};
@@ -42,6 +56,12 @@ inline double log_urn_factor(int n, double log_alpha) {
   return log_alpha + std::lgamma(static_cast<double>(n));
 }
 
+/// log of the rising factorial x (x + 1) ... (x + b - 1): the urn probability, up to the common
+/// factor, that b points in a row join a cluster of urn mass x (docs/model.md section 1b).
+inline double log_rising(double x, std::uint32_t b) {
+  return b == 1 ? std::log(x) : std::lgamma(x + b) - std::lgamma(x);
+}
+
 struct Cluster {
   std::uint64_t id = 0;  // 0 until the sampler numbers it after the frame of its birth
   std::int64_t m = 0;    // points, size remembered from earlier frames (after deletion)
@@ -50,6 +70,17 @@ struct Cluster {
   bool alive = true;
   ClusterStats stats;  // auxiliary points z plus the frame's points (MODEL.md section 3)
   PredictiveCache cache;
+  double log_f = 0.0;        // log f(stats), valid when log_f_valid
+  bool log_f_valid = false;  // cleared whenever stats change
+
+  /// log f(stats) (log_marginal from the tables), computed once per change of the statistics.
+  double marginal(const ClusterPrior& prior, const PredictiveTables& tables) {
+    if (!log_f_valid) {
+      log_f = log_marginal(prior, stats, tables);
+      log_f_valid = true;
+    }
+    return log_f;
+  }
 };
 
 struct Particle {

@@ -41,7 +41,7 @@ struct Sweeper {
   // log of the urn x predictive terms of point i into log_prob; returns their maximum. Terms
   // below max - kNegligible are -infinity (relative weight < e^-40 = 4e-18). The cluster `hint`
   // (the point's previous one) is scored first so that the bound prunes early.
-  double score(std::size_t i, int hint) {
+  double score_point(std::size_t i, int hint) {
     const std::size_t k_count = p.clusters.size();
     log_prob.resize(k_count + 1);
     log_prob[k_count] = frame.log_new[i];
@@ -66,6 +66,31 @@ struct Sweeper {
     return top;
   }
 
+  // The same for unit u (docs/model.md section 1b): a block of b points joins cluster k with
+  // the rising factorial of its urn mass times f(B | k) = f(k ∪ B) / f(k), or a new cluster with
+  // alpha Gamma(b) f(B). A one-point unit is scored as a point.
+  double score(std::size_t u, int hint) {
+    const std::uint32_t b = frame.unit_size(u);
+    if (b == 1) return score_point(frame.first_point(u), hint);
+    const std::size_t k_count = p.clusters.size();
+    log_prob.resize(k_count + 1);
+    double top = log_prob[k_count] = frame.unit_log_new[u];
+    const ClusterStats& block = frame.unit_stats[u];
+    for (std::size_t k = 0; k < k_count; ++k) {
+      Cluster& cl = p.clusters[k];
+      if (!cl.alive) {
+        log_prob[k] = -std::numeric_limits<double>::infinity();
+        continue;
+      }
+      ++p.evaluations;
+      log_prob[k] = log_rising(static_cast<double>(cl.m + cl.n_frame), b) +
+                    log_marginal_union(prior, cl.stats, block, *frame.tables) -
+                    cl.marginal(prior, *frame.tables);
+      top = std::max(top, log_prob[k]);
+    }
+    return top;
+  }
+
   // Draws a slot from exp(log_prob); k_count = new cluster. Returns it and log sum exp.
   std::pair<std::size_t, double> choose(double top, Rng& rng) {
     double total = 0.0;
@@ -76,46 +101,68 @@ struct Sweeper {
     return {k, top + std::log(total)};
   }
 
-  void join(std::size_t k, std::size_t i) {
+  void join(std::size_t k, std::size_t u) {
     Cluster& cl = p.clusters[k];
-    cl.stats.add(Eigen::Vector3d(frame.position(i)), frame.colour(i), frame.angles[i]);
+    const std::uint32_t b = frame.unit_size(u);
+    if (b == 1) {
+      const std::uint32_t i = frame.first_point(u);
+      cl.stats.add(Eigen::Vector3d(frame.position(i)), frame.colour(i), frame.angles[i]);
+    } else {
+      cl.stats.add(frame.unit_stats[u]);
+    }
     cl.cache.update(prior, cl.stats, *frame.tables);
-    ++cl.n_frame;
+    cl.log_f_valid = false;
+    cl.n_frame += static_cast<int>(b);
     cl.log_urn = std::log(static_cast<double>(cl.m + cl.n_frame));
-    p.assignment[i] = static_cast<int>(k);
-    ++mass;
+    for (std::uint32_t r = frame.unit_begin[u]; r < frame.unit_begin[u + 1]; ++r)
+      p.assignment[frame.unit_points[r]] = static_cast<int>(k);
+    mass += b;
   }
 
-  void place(std::size_t k, std::size_t i) {
-    join(k == p.clusters.size() ? open_cluster(p, frame.colour_bins) : k, i);
+  void place(std::size_t k, std::size_t u) {
+    join(k == p.clusters.size() ? open_cluster(p, frame.colour_bins) : k, u);
   }
 
-  // One Gibbs move of point i: remove, rescore, reassign (MODEL.md section 3, step 4).
-  void move(std::size_t i, Rng& rng) {
+  // One Gibbs move of unit u: remove, rescore, reassign (MODEL.md section 3, step 4).
+  void move(std::size_t u, Rng& rng) {
+    const std::uint32_t i = frame.first_point(u);
+    const std::uint32_t b = frame.unit_size(u);
     const auto k_old = static_cast<std::size_t>(p.assignment[i]);
     Cluster& cl = p.clusters[k_old];
     const ClusterStats::Moments saved = cl.stats.moments();
     const PredictiveCache saved_cache = cl.cache;
-    const Eigen::Vector3d s(frame.position(i));
-    cl.stats.remove(s, frame.colour(i), frame.angles[i]);
-    --cl.n_frame;
-    --mass;
+    const bool saved_valid = cl.log_f_valid;
+    const double saved_log_f = cl.log_f;
+    if (b == 1) {
+      cl.stats.remove(Eigen::Vector3d(frame.position(i)), frame.colour(i), frame.angles[i]);
+    } else {
+      cl.stats.remove(frame.unit_stats[u]);
+    }
+    cl.log_f_valid = false;
+    cl.n_frame -= static_cast<int>(b);
+    mass -= b;
     if (cl.m + cl.n_frame == 0) {
       cl.alive = false;
     } else {
       cl.log_urn = std::log(static_cast<double>(cl.m + cl.n_frame));
       cl.cache.update(prior, cl.stats, *frame.tables);
     }
-    const std::size_t k_new = choose(score(i, static_cast<int>(k_old)), rng).first;
+    const std::size_t k_new = choose(score(u, static_cast<int>(k_old)), rng).first;
     if (k_new == k_old) {
-      cl.stats.restore(saved, frame.colour(i));
+      if (b == 1) {
+        cl.stats.restore(saved, frame.colour(i));
+      } else {
+        cl.stats.restore(saved, frame.unit_stats[u]);
+      }
       cl.cache = saved_cache;
-      ++cl.n_frame;
+      cl.log_f_valid = saved_valid;
+      cl.log_f = saved_log_f;
+      cl.n_frame += static_cast<int>(b);
       cl.log_urn = std::log(static_cast<double>(cl.m + cl.n_frame));
-      ++mass;
+      mass += b;
       return;
     }
-    place(k_new, i);
+    place(k_new, u);
   }
 };
 
@@ -167,24 +214,29 @@ void sample_frame(Particle& p, const Frame& frame, const SamplerConfig& config,
     if (frame.colour_bins > 0 && static_cast<int>(cl.stats.colour().size()) != frame.colour_bins)
       cl.stats.reset_colour(frame.colour_bins);
     cl.cache.update(prior, cl.stats, *frame.tables);
+    cl.log_f_valid = false;
     cl.log_urn = std::log(static_cast<double>(cl.m));
     sw.mass += cl.m;
   }
   p.assignment.assign(frame.n_points, -1);
   p.increment = 0.0;
   p.evaluations = 0;
-  // Sequential pass: log w_t = sum_n log sum_k P(c_n = k) p(x_n | ...) (MODEL.md section 4).
-  for (std::size_t i = 0; i < frame.n_points; ++i) {
-    const double top = sw.score(i, i > 0 ? p.assignment[i - 1] : -1);
+  // Sequential pass over the units: log w_t = sum_u log sum_k P(B_u -> k) f(B_u | ...), the urn
+  // probability normalised by the rising factorial of alpha + the urn mass (MODEL.md section 4;
+  // docs/model.md section 1b).
+  for (std::size_t u = 0; u < frame.n_units; ++u) {
+    const std::uint32_t first = frame.first_point(u);
+    const double top = sw.score(u, first > 0 ? p.assignment[first - 1] : -1);
     const auto [k, log_sum] = sw.choose(top, rng);
-    p.increment +=
-        log_sum - std::log(config.alpha + static_cast<double>(sw.mass)) + frame.log_coef[i];
-    sw.place(k, i);
+    p.increment += log_sum -
+                   log_rising(config.alpha + static_cast<double>(sw.mass), frame.unit_size(u)) +
+                   frame.unit_log_coef[u];
+    sw.place(k, u);
   }
   // Rejuvenation: split-merge moves, then a Gibbs sweep; both leave the target invariant.
   for (int sweep = 1; sweep < config.S; ++sweep) {
     split_merge(p, frame, prior, config.alpha, config.split_merge_radius, config.split_merge, rng);
-    for (std::size_t i = 0; i < frame.n_points; ++i) sw.move(i, rng);
+    for (std::size_t u = 0; u < frame.n_units; ++u) sw.move(u, rng);
   }
   for (Cluster& cl : p.clusters) cl.m += cl.n_frame;
   compact(p);

@@ -2,6 +2,7 @@
 // per-point evaluation is a 3x3 triangular solve, two logarithms and table look-ups.
 #include "sampler/predictive_cache.hpp"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -33,6 +34,70 @@ double PredictiveTables::t_norm(std::size_t n, double dof) const {
 void PredictiveTables::reserve_t_norms(double nu0, std::size_t count) {
   for (std::size_t n = t_norms.size(); n < count; ++n)
     t_norms.push_back(student_t_norm(nu0 - kDim + 1.0 + static_cast<double>(n)));
+}
+
+void PredictiveTables::reserve_marginal_norms(const ClusterPrior& prior, std::size_t count) {
+  const auto log_gamma3 = [](double x) {
+    return 1.5 * kLogPi + std::lgamma(x) + std::lgamma(x - 0.5) + std::lgamma(x - 1.0);
+  };
+  const double constant = 0.5 * prior.nu0 * std::log(prior.psi0.determinant()) -
+                          log_gamma3(0.5 * prior.nu0) + prior.a0 * std::log(prior.b0) -
+                          std::lgamma(prior.a0);
+  for (std::size_t m = marginal_norms.size(); m < count; ++m) {
+    const auto n = static_cast<double>(m);
+    marginal_norms.push_back(constant - 0.5 * kDim * n * kLogPi +
+                             0.5 * kDim * std::log(prior.kappa0 / (prior.kappa0 + n)) +
+                             log_gamma3(0.5 * (prior.nu0 + n)) + std::lgamma(prior.a0 + n));
+  }
+}
+
+namespace {
+
+// The data terms of log f(X) given the pooled moments: -(nu_n / 2) log det Psi_n - a_n log b_n.
+double data_terms(const ClusterPrior& prior, double n, const Eigen::Vector3d& mean,
+                  const Eigen::Matrix3d& scatter, double angle_sum) {
+  const double kappa = prior.kappa0 + n;
+  const Eigen::Vector3d offset = mean - prior.mu0;
+  const Eigen::Matrix3d psi = prior.psi0 + 0.5 * (scatter + scatter.transpose()) +
+                              (prior.kappa0 * n / kappa) * offset * offset.transpose();
+  return -0.5 * (prior.nu0 + n) * std::log(psi.determinant()) -
+         (prior.a0 + n) * std::log(prior.b0 + angle_sum);
+}
+
+}  // namespace
+
+double log_marginal(const ClusterPrior& prior, const ClusterStats& stats,
+                    const PredictiveTables& tables) {
+  double out = tables.marginal_norms[static_cast<std::size_t>(stats.n())] +
+               data_terms(prior, stats.n(), stats.mean(), stats.scatter(), stats.angle_sum());
+  if (tables.colour_k > 0) {
+    const std::vector<std::int32_t>& c = stats.colour();
+    out += tables.total[0] - tables.total[static_cast<std::size_t>(stats.colour_total())];
+    for (const std::int32_t count : c)
+      out += tables.per_bin[static_cast<std::size_t>(count)] - tables.per_bin[0];
+  }
+  return out;
+}
+
+double log_marginal_union(const ClusterPrior& prior, const ClusterStats& a, const ClusterStats& b,
+                          const PredictiveTables& tables) {
+  const int count = a.n() + b.n();
+  const double n = count;
+  const Eigen::Vector3d offset = b.mean() - a.mean();
+  const Eigen::Vector3d mean = a.mean() + (b.n() / n) * offset;
+  const Eigen::Matrix3d scatter =
+      a.scatter() + b.scatter() + (a.n() * (b.n() / n)) * offset * offset.transpose();
+  double out = tables.marginal_norms[static_cast<std::size_t>(count)] +
+               data_terms(prior, n, mean, scatter, a.angle_sum() + b.angle_sum());
+  if (tables.colour_k > 0) {
+    const std::vector<std::int32_t>& ca = a.colour();
+    const std::vector<std::int32_t>& cb = b.colour();
+    out += tables.total[0] -
+           tables.total[static_cast<std::size_t>(a.colour_total() + b.colour_total())];
+    for (std::size_t j = 0; j < ca.size(); ++j)
+      out += tables.per_bin[static_cast<std::size_t>(ca[j] + cb[j])] - tables.per_bin[0];
+  }
+  return out;
 }
 
 void PredictiveCache::update(const ClusterPrior& prior, const ClusterStats& stats,

@@ -38,7 +38,22 @@ struct PredictiveTables {
   double t_norm(std::size_t n, double dof) const;
   /// Fills t_norms for n = 0 .. count - 1.
   void reserve_t_norms(double nu0, std::size_t count);
+  // The terms of log f(X) (MODEL.md section 2, "Marginal likelihood") that depend on n alone,
+  // indexed by n: -(n d / 2) log pi + (d / 2) log(kappa0 / kappa_n) + (nu0 / 2) log det Psi0
+  // + log Gamma_3(nu_n / 2) - log Gamma_3(nu0 / 2) + a0 log b0 - lgamma(a0) + lgamma(a_n).
+  std::vector<double> marginal_norms;
+  /// Fills marginal_norms for n = 0 .. count - 1 (the prior must not change between calls).
+  void reserve_marginal_norms(const ClusterPrior& prior, std::size_t count);
 };
+
+/// log f(X) of the statistics `stats` (without the multinomial coefficients), from the tables:
+/// equal to signature_slam::log_marginal with colour when tables.colour_k > 0. The statistics
+/// must hold fewer points than marginal_norms and fewer counts than the colour tables.
+double log_marginal(const ClusterPrior& prior, const ClusterStats& stats,
+                    const PredictiveTables& tables);
+/// log f(X_a ∪ X_b) of two disjoint sets of points, without forming their union.
+double log_marginal_union(const ClusterPrior& prior, const ClusterStats& a, const ClusterStats& b,
+                          const PredictiveTables& tables);
 
 /// Constants of one cluster's log predictive, recomputed only when its statistics change
 /// (MODEL.md section 2, "Cost"): t location, inverse Cholesky factor and normaliser, the

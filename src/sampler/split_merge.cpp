@@ -27,6 +27,12 @@
 // replaying the allocation that recreates the current A and B in a random order. P(j | i) =
 // 1 / |C ∩ N(i)| before a split and 1 / |N(i) \ A| after it. The predictive caches of A and B
 // are refreshed when their sizes have grown by 1/8 (a deterministic rule, so q stays exact).
+//
+// With segments (docs/model.md section 1b) every "point" above is a unit, a segment's points
+// taken together: N(i) holds the units whose mean lies within `radius` of unit i's, the counts
+// of P(j | i) are units, and a unit of b points joins a side of n points with the rising
+// factorial n (n + 1) ... (n + b - 1) times f(unit | side) = f(side ∪ unit) / f(side). pi and
+// the urn factors stay those of the points. Without segments every unit is one point.
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -42,7 +48,10 @@ struct Side {
   ClusterStats stats;
   PredictiveCache cache;
   int n = 0;        // frame points
+  int units = 0;    // frame units added since the split began
   int refresh = 0;  // n at which the cache is next refreshed
+  double log_f = 0.0;
+  bool log_f_valid = false;
 };
 
 class SplitMerge {
@@ -56,8 +65,8 @@ class SplitMerge {
         radius_sq_(radius * radius) {}
 
   void move(Rng& rng) {
-    const std::size_t i = std::uniform_int_distribution<std::size_t>(0, frame_.n_points - 1)(rng);
-    const int ki = p_.assignment[i];
+    const std::size_t i = std::uniform_int_distribution<std::size_t>(0, frame_.n_units - 1)(rng);
+    const int ki = cluster_of(i);
     if (p_.clusters[static_cast<std::size_t>(ki)].m > 0) return;
     gather(i, ki);
     const bool try_split = std::uniform_int_distribution<int>(0, 1)(rng) == 0;
@@ -67,7 +76,7 @@ class SplitMerge {
     if (try_split) {
       split(i, j, static_cast<std::size_t>(ki), rng);
     } else {
-      merge(i, j, static_cast<std::size_t>(ki), static_cast<std::size_t>(p_.assignment[j]), rng);
+      merge(i, j, static_cast<std::size_t>(ki), static_cast<std::size_t>(cluster_of(j)), rng);
     }
   }
 
@@ -77,55 +86,81 @@ class SplitMerge {
   const ClusterPrior& prior_;
   double log_alpha_;
   double radius_sq_;
-  std::vector<std::size_t> same_;   // N(i) in i's cluster
-  std::vector<std::size_t> other_;  // N(i) in other clusters
-  std::vector<std::size_t> order_;  // the points allocated after i and j
+  std::vector<std::size_t> same_;   // N(i) in i's cluster (units)
+  std::vector<std::size_t> other_;  // N(i) in other clusters (units)
+  std::vector<std::size_t> order_;  // the units allocated after i and j
   std::vector<char> to_b_;          // per entry of order_: allocated to B
 
   bool colour() const { return frame_.tables->colour_k > 0; }
+  int cluster_of(std::size_t u) const { return p_.assignment[frame_.first_point(u)]; }
 
   void gather(std::size_t i, int ki) {
     same_.clear();
     other_.clear();
-    const double* s = frame_.position(i);
-    for (std::size_t u = 0; u < frame_.n_points; ++u) {
-      const double* t = frame_.position(u);
-      const double d0 = t[0] - s[0];
-      const double d1 = t[1] - s[1];
-      const double d2 = t[2] - s[2];
-      if (u == i || d0 * d0 + d1 * d1 + d2 * d2 > radius_sq_) continue;
-      (p_.assignment[u] == ki ? same_ : other_).push_back(u);
+    const Eigen::Vector3d& s = frame_.unit_centre(i);
+    for (std::size_t u = 0; u < frame_.n_units; ++u) {
+      if (u == i || (frame_.unit_centre(u) - s).squaredNorm() > radius_sq_) continue;
+      (cluster_of(u) == ki ? same_ : other_).push_back(u);
     }
   }
 
   void add(Side& side, std::size_t u) const {
-    side.stats.add(Eigen::Vector3d(frame_.position(u)), frame_.colour(u), frame_.angles[u]);
-    ++side.n;
+    const std::uint32_t b = frame_.unit_size(u);
+    if (b == 1) {
+      const std::uint32_t x = frame_.first_point(u);
+      side.stats.add(Eigen::Vector3d(frame_.position(x)), frame_.colour(x), frame_.angles[x]);
+    } else {
+      side.stats.add(frame_.unit_stats[u]);
+    }
+    side.n += static_cast<int>(b);
+    ++side.units;
+    side.log_f_valid = false;
     if (side.n >= side.refresh) {
       side.cache.update(prior_, side.stats, *frame_.tables);
       side.refresh = side.n + std::max(1, side.n / 8);
     }
   }
 
-  // A = cluster k without the points `out` (i among them), plus i; B = j alone.
+  void remove(Side& side, std::size_t u) const {
+    const std::uint32_t b = frame_.unit_size(u);
+    if (b == 1) {
+      const std::uint32_t x = frame_.first_point(u);
+      side.stats.remove(Eigen::Vector3d(frame_.position(x)), frame_.colour(x), frame_.angles[x]);
+    } else {
+      side.stats.remove(frame_.unit_stats[u]);
+    }
+    side.n -= static_cast<int>(b);
+  }
+
+  // A = cluster k without the units `out` (i among them), plus i; B = j alone.
   std::pair<Side, Side> launch(std::size_t i, std::size_t j, std::size_t k,
                                const std::vector<std::size_t>& out) const {
     const Cluster& c = p_.clusters[k];
-    std::pair<Side, Side> sides{Side{c.stats, {}, c.n_frame, 0},
-                                Side{ClusterStats(frame_.colour_bins), {}, 0, 0}};
+    std::pair<Side, Side> sides{Side{c.stats, {}, c.n_frame, 0, 0},
+                                Side{ClusterStats(frame_.colour_bins), {}, 0, 0, 0}};
     Side& a = sides.first;
-    for (std::size_t u : out) {
-      a.stats.remove(Eigen::Vector3d(frame_.position(u)), frame_.colour(u), frame_.angles[u]);
-      --a.n;
-    }
+    for (std::size_t u : out) remove(a, u);
     add(a, i);
     add(sides.second, j);
     return sides;
   }
 
-  double log_predictive(const Side& side, std::size_t u) const {
-    return side.cache.log_predictive(frame_.position(u), frame_.colour(u), frame_.angles[u],
-                                     side.stats.colour(), *frame_.tables);
+  // log [rising(n, b) f(unit | side)]: the side's term in the restricted Gibbs probabilities.
+  double log_term(Side& side, std::size_t u) const {
+    const std::uint32_t b = frame_.unit_size(u);
+    if (b == 1) {
+      const std::uint32_t x = frame_.first_point(u);
+      return std::log(static_cast<double>(side.n)) +
+             side.cache.log_predictive(frame_.position(x), frame_.colour(x), frame_.angles[x],
+                                       side.stats.colour(), *frame_.tables);
+    }
+    if (!side.log_f_valid) {
+      side.log_f = log_marginal(prior_, side.stats, *frame_.tables);
+      side.log_f_valid = true;
+    }
+    return log_rising(static_cast<double>(side.n), b) +
+           log_marginal_union(prior_, side.stats, frame_.unit_stats[u], *frame_.tables) -
+           side.log_f;
   }
 
   // Allocates order_ to a or b; draws each side, or, with `forced`, takes to_b_ as given.
@@ -135,8 +170,8 @@ class SplitMerge {
     if (!forced) to_b_.assign(order_.size(), 0);
     for (std::size_t r = 0; r < order_.size(); ++r) {
       const std::size_t u = order_[r];
-      const double la = std::log(static_cast<double>(a.n)) + log_predictive(a, u);
-      const double lb = std::log(static_cast<double>(b.n)) + log_predictive(b, u);
+      const double la = log_term(a, u);
+      const double lb = log_term(b, u);
       p_.evaluations += 2;
       // log P(B) = -log(1 + e^(la - lb)), log P(A) = -log(1 + e^(lb - la)), overflow-free.
       const double log_b = -(std::max(la - lb, 0.0) + std::log1p(std::exp(-std::abs(la - lb))));
@@ -162,6 +197,11 @@ class SplitMerge {
            std::exp(std::min(0.0, log_ratio));
   }
 
+  void assign(std::size_t u, std::size_t k) {
+    for (std::uint32_t r = frame_.unit_begin[u]; r < frame_.unit_begin[u + 1]; ++r)
+      p_.assignment[frame_.unit_points[r]] = static_cast<int>(k);
+  }
+
   void split(std::size_t i, std::size_t j, std::size_t k, Rng& rng) {
     order_.clear();
     for (std::size_t u : same_)
@@ -172,21 +212,23 @@ class SplitMerge {
     auto [a, b] = launch(i, j, k, out);
     const double log_q = allocate(a, b, false, rng);
     const double log_select = std::log(static_cast<double>(same_.size())) -
-                              std::log(static_cast<double>(other_.size() + b.n));
+                              std::log(static_cast<double>(other_.size() + b.units));
     if (!accept(log_split_over_merged(a, b, p_.clusters[k].stats) + log_select - log_q, rng))
       return;
     const std::size_t kb = open_cluster(p_, frame_.colour_bins);
     Cluster& cb = p_.clusters[kb];
     cb.stats = std::move(b.stats);
     cb.cache.update(prior_, cb.stats, *frame_.tables);
+    cb.log_f_valid = false;
     cb.n_frame = b.n;
     cb.log_urn = std::log(static_cast<double>(b.n));
-    p_.assignment[j] = static_cast<int>(kb);
+    assign(j, kb);
     for (std::size_t r = 0; r < order_.size(); ++r)
-      if (to_b_[r] != 0) p_.assignment[order_[r]] = static_cast<int>(kb);
+      if (to_b_[r] != 0) assign(order_[r], kb);
     Cluster& ca = p_.clusters[k];
     ca.stats = std::move(a.stats);
     ca.cache.update(prior_, ca.stats, *frame_.tables);
+    ca.log_f_valid = false;
     ca.n_frame = a.n;
     ca.log_urn = std::log(static_cast<double>(a.n));
   }
@@ -195,33 +237,33 @@ class SplitMerge {
     const Cluster& cb = p_.clusters[kb];
     if (cb.m > 0) return;
     order_.clear();
-    for (std::size_t u : other_)
-      if (u != j && p_.assignment[u] == static_cast<int>(kb)) order_.push_back(u);
+    std::uint32_t b_points = frame_.unit_size(j);
+    for (std::size_t u : other_) {
+      if (u == j || cluster_of(u) != static_cast<int>(kb)) continue;
+      order_.push_back(u);
+      b_points += frame_.unit_size(u);
+    }
     // B must lie within N(i), or no split could have made it.
-    if (static_cast<int>(order_.size()) + 1 != cb.n_frame) return;
+    if (static_cast<int>(b_points) != cb.n_frame) return;
     const std::size_t in_b = order_.size();
     order_.insert(order_.end(), same_.begin(), same_.end());
     std::shuffle(order_.begin(), order_.end(), rng);
     to_b_.resize(order_.size());
     for (std::size_t r = 0; r < order_.size(); ++r)
-      to_b_[r] = p_.assignment[order_[r]] == static_cast<int>(kb) ? 1 : 0;
+      to_b_[r] = cluster_of(order_[r]) == static_cast<int>(kb) ? 1 : 0;
     std::vector<std::size_t> out = same_;
     out.push_back(i);
     auto [a, b] = launch(i, j, ka, out);
     const double log_q = allocate(a, b, true, rng);
-    ClusterStats merged = p_.clusters[ka].stats;
-    merged.add(Eigen::Vector3d(frame_.position(j)), frame_.colour(j), frame_.angles[j]);
-    for (std::size_t r = 0; r < order_.size(); ++r) {
-      const std::size_t u = order_[r];
-      if (to_b_[r] != 0)
-        merged.add(Eigen::Vector3d(frame_.position(u)), frame_.colour(u), frame_.angles[u]);
-    }
+    ClusterStats merged = a.stats;
+    merged.add(b.stats);
     const double log_select = std::log(static_cast<double>(other_.size())) -
                               std::log(static_cast<double>(same_.size() + in_b + 1));
     if (!accept(log_q - log_split_over_merged(a, b, merged) + log_select, rng)) return;
     Cluster& ca = p_.clusters[ka];
     ca.stats = std::move(merged);
     ca.cache.update(prior_, ca.stats, *frame_.tables);
+    ca.log_f_valid = false;
     ca.n_frame += p_.clusters[kb].n_frame;
     ca.log_urn = std::log(static_cast<double>(ca.n_frame));
     for (int& c : p_.assignment)
@@ -235,7 +277,7 @@ class SplitMerge {
 
 void split_merge(Particle& p, const Frame& frame, const ClusterPrior& prior, double alpha,
                  double radius, int moves, Rng& rng) {
-  if (frame.n_points < 2) return;
+  if (frame.n_units < 2) return;
   SplitMerge sm(p, frame, prior, alpha, radius);
   for (int r = 0; r < moves; ++r) sm.move(rng);
 }

@@ -45,8 +45,11 @@ struct Observations {
   ColourCounts colour_counts;       // counts, N x V, each row sums to colour_k (c); 0 x 0 if none
   Eigen::VectorXd angles;           // dimensionless, >= 0, N (a)
   std::vector<std::int64_t> voxel;  // index of the voxel of the downsampled grid each point is
-  int colour_k = 0;                 // neighbours counted per colour signature (0 = no colour)
-  StampNs stamp_ns = 0;             // ns, acquisition time of the frame
+  // Segment of each row, 0 .. N - 1 (docs/model.md section 1b): the sampler moves a segment's
+  // rows together. Empty: every row is its own unit.
+  std::vector<std::int32_t> segment;
+  int colour_k = 0;      // neighbours counted per colour signature (0 = no colour)
+  StampNs stamp_ns = 0;  // ns, acquisition time of the frame
 
   std::size_t size() const { return static_cast<std::size_t>(positions.rows()); }
   bool has_colour() const { return colour_counts.size() > 0; }

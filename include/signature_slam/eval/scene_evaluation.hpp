@@ -35,6 +35,14 @@ SceneScores evaluate_scene(const RawCloud& cloud, const FeatureResult& features,
                            const std::function<std::int64_t(std::uint32_t)>& object_of,
                            const std::function<bool(std::int64_t)>& keep);
 
+/// The same scores for any labelling of the raw points (one label per point of `cloud`, e.g. a
+/// peer's segments): each voxel takes the majority label of its finite points. evaluate_scene is
+/// this with the label of a point the one of its row's cluster (-1 when dropped).
+SceneScores evaluate_point_labels(const RawCloud& cloud,
+                                  const std::vector<std::int64_t>& label_of_point, double leaf,
+                                  const std::function<std::int64_t(std::uint32_t)>& object_of,
+                                  const std::function<bool(std::int64_t)>& keep);
+
 /// Per row of `features.obs`: the majority object (object_of of the labels) of its raw points.
 std::vector<std::int64_t> object_of_rows(
     const RawCloud& cloud, const FeatureResult& features,

@@ -1,6 +1,7 @@
 // The per-frame pipeline of the thesis's Algorithm 2 (Figure 9): odometry prediction, features,
-// clustering, matching against the landmark map, EKF update. No ROS: the node and process_bag both
-// feed it clouds and odometry and publish what it reports.
+// segmentation (docs/model.md section 1b), clustering, matching against the landmark map, EKF
+// update. No ROS: the node and process_bag both feed it clouds and odometry and publish what it
+// reports.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -14,6 +15,7 @@
 #include "signature_slam/matching/decision.hpp"
 #include "signature_slam/matching/map_store.hpp"
 #include "signature_slam/sampler/sampler.hpp"
+#include "signature_slam/segmentation/segmentation.hpp"
 
 namespace signature_slam {
 
@@ -52,6 +54,7 @@ struct PipelineOptions {
 /// Every section of a run's configuration.
 struct PipelineConfig {
   FeaturesConfig features;
+  SegmentationConfig segmentation;
   SamplerConfig sampler;
   DecisionConfig decision;
   EkfConfig ekf;
@@ -68,17 +71,19 @@ PipelineConfig load_pipeline_config(const ParamSource& source);
 
 /// Milliseconds spent per stage of one frame.
 struct FrameTimings {
-  double features = 0.0;  // ms, FeatureExtractor::extract (its stages in FeatureResult::ms)
-  double sampling = 0.0;  // ms, SmcSampler::step
-  double decision = 0.0;  // ms, DecisionLayer::process
-  double ekf = 0.0;       // ms, prediction, updates and new landmarks
-  double total = 0.0;     // ms, the whole process() call
+  double features = 0.0;      // ms, FeatureExtractor::extract (its stages in FeatureResult::ms)
+  double segmentation = 0.0;  // ms, Segmenter::segment
+  double sampling = 0.0;      // ms, SmcSampler::step
+  double decision = 0.0;      // ms, DecisionLayer::process
+  double ekf = 0.0;           // ms, prediction, updates and new landmarks
+  double total = 0.0;         // ms, the whole process() call
 };
 
 /// What one frame produced.
 struct FrameReport {
   StampNs stamp_ns = 0;                      // ns, the cloud's stamp
   FeatureResult features;                    // observations and per-stage counts
+  SegmentationStats segmentation;            // segments of the observations (obs.segment)
   std::vector<ClusterSummary> clusters;      // every cluster of the frame
   std::vector<std::size_t> mapped;           // indices of clusters sent to the map
   std::vector<ClusterDecision> decisions;    // one per `mapped` cluster
@@ -121,6 +126,7 @@ class Pipeline {
   PipelineConfig config_;
   Rng rng_;
   FeatureExtractor features_;
+  Segmenter segmenter_;
   SmcSampler sampler_;
   MapStore map_;
   DecisionLayer decision_;

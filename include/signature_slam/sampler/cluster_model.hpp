@@ -58,6 +58,14 @@ class ClusterStats {
   Moments moments() const { return Moments{n_, mean_, scatter_, angle_sum_}; }
   /// Undoes `remove` of the point with colour `c`: restores `before` and adds the colour back.
   void restore(const Moments& before, const SparseColour& c);
+  /// Undoes `remove` of `block`: restores `before` and adds the block's colour counts back.
+  void restore(const Moments& before, const ClusterStats& block);
+  /// Adds every point of `block` (statistics of as many colour bins): the pooled moments,
+  /// n = n_a + n_b, mean by weight, S = S_a + S_b + (n_a n_b / n) (mean_a - mean_b)(..)^T.
+  void add(const ClusterStats& block);
+  /// Removes the points of `block`, added before (the inverse of add); throws std::logic_error
+  /// when the cluster holds fewer points than the block.
+  void remove(const ClusterStats& block);
   /// Adds the colour counts only (auxiliary points' colour draws).
   void add_colour(int bin, int count);
   /// Resizes the colour counts to V bins, zeroing them (colour dimension changed).

@@ -1,0 +1,311 @@
+// The segmentation stage (segmentation.hpp) on simulated Kinect frames of touching objects with
+// known labels: no segment holds the rows of two objects, each object is mostly one segment, and
+// frames without usable points give no segments and no error.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <vector>
+
+#include "common/test_data.hpp"
+#include "signature_slam/eval/scene_evaluation.hpp"
+#include "signature_slam/features/features.hpp"
+#include "signature_slam/io/pcd_io.hpp"
+#include "signature_slam/segmentation/segmentation.hpp"
+#include "signature_slam/sim/simulator.hpp"
+
+namespace signature_slam {
+namespace {
+
+SceneObject box(std::uint32_t id, const Eigen::Vector3d& centre, const Eigen::Vector3d& half,
+                const Rgb& colour) {
+  SceneObject o;
+  o.id = id;
+  o.kind = ShapeKind::kBox;
+  o.centre = centre;
+  o.half_extents = half;
+  o.colour = colour;
+  return o;
+}
+
+SceneObject cylinder(std::uint32_t id, const Eigen::Vector3d& centre, double radius,
+                     double half_height, const Rgb& colour) {
+  SceneObject o = box(id, centre, Eigen::Vector3d(radius, radius, half_height), colour);
+  o.kind = ShapeKind::kCylinder;
+  return o;
+}
+
+// A room with `objects` on its floor, seen by a Kinect 0.6 m above the floor at the origin,
+// looking along +x and pitched down by 35 degrees (a table-top view, objects 0.8-1 m away).
+RawCloud render(const std::vector<SceneObject>& objects, bool organised = true, double height = 0.6,
+                std::uint64_t seed = 3) {
+  Scene scene({150, 120, 90}, {205, 200, 185}, {235, 235, 235});
+  scene.add_room(Eigen::AlignedBox3d(Eigen::Vector3d(-3, -3, 0), Eigen::Vector3d(3, 3, 3)));
+  for (const SceneObject& o : objects) scene.add_object(o);
+  SimulatorConfig cfg;
+  const DepthCamera camera(cfg);
+  const double tilt = 35.0 * M_PI / 180.0;
+  const Eigen::Vector3d forward(std::cos(tilt), 0.0, -std::sin(tilt));
+  const Eigen::Vector3d right(0.0, -1.0, 0.0);
+  Eigen::Isometry3d T_map_camera = Eigen::Isometry3d::Identity();
+  T_map_camera.linear().col(0) = right;
+  T_map_camera.linear().col(1) = forward.cross(right);
+  T_map_camera.linear().col(2) = forward;
+  T_map_camera.translation() = Eigen::Vector3d(0.0, 0.0, height);
+  Rng rng(seed);
+  RawCloud cloud = camera.render(scene, T_map_camera, rng);
+  if (!organised) {
+    cloud.height = 1;
+    cloud.width = static_cast<std::uint32_t>(cloud.size());
+  }
+  return cloud;
+}
+
+struct Segmented {
+  FeatureResult features;
+  SegmentationStats stats;
+  std::vector<std::uint32_t> object_of_row;  // majority label of each row's raw points
+};
+
+Segmented segment(const RawCloud& cloud, const SegmentationConfig& config = {}) {
+  const FeaturesConfig fc;
+  Segmented out;
+  out.features = FeatureExtractor(fc).extract(cloud, Eigen::Isometry3d::Identity());
+  out.stats = Segmenter(config, fc.leaf).segment(cloud, out.features);
+  std::vector<std::map<std::uint32_t, int>> votes(out.features.obs.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const std::int32_t row = out.features.point_of_raw[i];
+    if (row >= 0 && !cloud.labels.empty()) ++votes[static_cast<std::size_t>(row)][cloud.labels[i]];
+  }
+  for (const auto& v : votes) {
+    if (v.empty()) continue;
+    out.object_of_row.push_back(
+        std::max_element(v.begin(), v.end(), [](const auto& a, const auto& b) {
+          return a.second < b.second;
+        })->first);
+  }
+  return out;
+}
+
+// No segment holds rows of two objects (label 0, the floor, aside), and each object is at most
+// one segment per face it shows (a box shows up to three, a cylinder two): at most 3 segments
+// hold 5 % or more of its rows.
+void expect_objects_apart(const Segmented& s, const std::vector<SceneObject>& objects) {
+  const std::vector<std::int32_t>& segment = s.features.obs.segment;
+  ASSERT_EQ(segment.size(), s.features.obs.size());
+  std::map<std::int32_t, std::set<std::uint32_t>> objects_of;
+  std::map<std::uint32_t, std::map<std::int32_t, int>> segments_of;
+  for (std::size_t r = 0; r < segment.size(); ++r) {
+    if (s.object_of_row[r] == 0) continue;
+    objects_of[segment[r]].insert(s.object_of_row[r]);
+    ++segments_of[s.object_of_row[r]][segment[r]];
+  }
+  for (const auto& [seg, labels] : objects_of) EXPECT_EQ(labels.size(), 1u) << "segment " << seg;
+  for (const SceneObject& o : objects) {
+    const auto it = segments_of.find(o.id);
+    ASSERT_NE(it, segments_of.end()) << "object " << o.id << " not seen";
+    int total = 0;
+    for (const auto& entry : it->second) total += entry.second;
+    int large = 0;
+    for (const auto& entry : it->second) large += entry.second >= 0.05 * total ? 1 : 0;
+    EXPECT_LE(large, 3) << "object " << o.id << ": " << it->second.size() << " segments";
+  }
+}
+
+const Rgb kRed{200, 30, 30}, kBlue{30, 40, 200}, kGreen{40, 180, 60}, kYellow{220, 200, 40};
+
+std::vector<std::vector<SceneObject>> touching_scenes() {
+  return {
+      // Two boxes of different heights side by side, touching along a face, one set back.
+      {box(1, {0.75, -0.1, 0.1}, {0.1, 0.1, 0.1}, kRed),
+       box(2, {0.79, 0.1, 0.075}, {0.1, 0.1, 0.075}, kBlue)},
+      // A small box standing on a larger one.
+      {box(1, {0.75, 0.0, 0.075}, {0.15, 0.15, 0.075}, kGreen),
+       box(2, {0.75, 0.0, 0.21}, {0.07, 0.07, 0.06}, kYellow)},
+      // A cylinder against the side of a box.
+      {cylinder(1, {0.75, -0.12, 0.12}, 0.06, 0.12, kYellow),
+       box(2, {0.75, 0.06, 0.08}, {0.12, 0.12, 0.08}, kRed)},
+      // A box in front of a taller box, touching it.
+      {box(1, {0.85, 0.0, 0.15}, {0.08, 0.15, 0.15}, kBlue),
+       box(2, {0.69, 0.0, 0.05}, {0.08, 0.1, 0.05}, kGreen)},
+  };
+}
+
+TEST(Segmentation, NoSegmentHoldsTwoTouchingObjects) {
+  for (const auto& objects : touching_scenes()) {
+    const Segmented s = segment(render(objects));
+    EXPECT_GT(s.stats.fine_voxels, 0u);
+    expect_objects_apart(s, objects);
+  }
+}
+
+TEST(Segmentation, UnorganisedCloudsToo) {
+  for (const auto& objects : touching_scenes()) {
+    const Segmented s = segment(render(objects, false));
+    expect_objects_apart(s, objects);
+  }
+}
+
+// With a concavity tolerance that lets every crease join, the segments do cross the contacts
+// between the objects: the tests above have power.
+TEST(Segmentation, ToleratingEveryConcavityMergesTouchingObjects) {
+  SegmentationConfig config;
+  config.concavity_tolerance = 89.0;
+  int merged = 0;
+  for (const auto& objects : touching_scenes()) {
+    const Segmented s = segment(render(objects), config);
+    std::map<std::int32_t, std::set<std::uint32_t>> objects_of;
+    for (std::size_t r = 0; r < s.object_of_row.size(); ++r)
+      if (s.object_of_row[r] != 0) objects_of[s.features.obs.segment[r]].insert(s.object_of_row[r]);
+    for (const auto& entry : objects_of) merged += entry.second.size() > 1 ? 1 : 0;
+  }
+  EXPECT_GT(merged, 0);
+}
+
+// The ten labelled mOSD scenes (real Kinect frames): no segment holds most of the rows of two
+// objects' voxels (mOSD object level), and the segments are far fewer than the rows.
+TEST(Segmentation, NoSegmentStraddlesTwoObjectsOnMosd) {
+  const FeaturesConfig fc;
+  for (const int scene : {0, 5, 10, 17, 21, 25, 29, 33, 38, 42}) {
+    const RawCloud cloud = load_pcd(test::data_file("mosd/learn" + std::to_string(scene) + ".pcd"));
+    FeatureResult features = FeatureExtractor(fc).extract(cloud, Eigen::Isometry3d::Identity());
+    const SegmentationStats stats =
+        Segmenter(SegmentationConfig{}, fc.leaf).segment(cloud, features);
+    const std::vector<std::int64_t> object = object_of_rows(cloud, features, mosd_object_label);
+    ASSERT_EQ(features.obs.segment.size(), object.size());
+    // Rows per (segment, object); a segment "holds" an object with at least 10 % of its rows and
+    // 3 rows (single rows on a contact are the voxel majority's, not the segment's, error).
+    std::map<std::int32_t, std::map<std::int64_t, int>> rows_of;
+    for (std::size_t r = 0; r < object.size(); ++r)
+      if (object[r] >= 2) ++rows_of[features.obs.segment[r]][object[r]];
+    int straddling = 0;
+    for (const auto& [seg, objects] : rows_of) {
+      int total = 0;
+      for (const auto& entry : objects) total += entry.second;
+      int held = 0;
+      for (const auto& entry : objects) held += entry.second >= 3 && entry.second >= 0.1 * total;
+      straddling += held > 1 ? 1 : 0;
+    }
+    EXPECT_EQ(straddling, 0) << "learn" << scene;
+    EXPECT_LT(4 * stats.segments, features.obs.size()) << "learn" << scene;
+  }
+}
+
+// The noise rule: sqrt(12) k z^2 / (w sqrt(N)) <= tolerance / (3 sqrt 2). At 0.9 m a 7.5 mm
+// cell's window is well within it (every voxel of the box and the floor around it, nearer than
+// 1.2 m, is split; the walls of the room, 3 m away, are not); at 4 m (sigma = 2.3 cm) no voxel
+// is split.
+TEST(Segmentation, VoxelsAreSplitOnlyWhereTheNoiseAllows) {
+  const std::vector<SceneObject> near = {box(1, {0.75, 0.0, 0.1}, {0.1, 0.1, 0.1}, kRed)};
+  const Segmented close_up = segment(render(near));
+  std::size_t nearby = 0;
+  for (std::size_t r = 0; r < close_up.features.obs.size(); ++r)
+    nearby +=
+        close_up.features.obs.positions.row(static_cast<Eigen::Index>(r)).norm() < 1.2 ? 1 : 0;
+  EXPECT_GT(nearby, 0u);
+  EXPECT_GE(close_up.stats.fine_voxels, nearby);
+  EXPECT_LT(close_up.stats.fine_voxels, close_up.features.obs.size());
+  const std::vector<SceneObject> far = {box(1, {4.2, 0.0, 0.3}, {0.3, 0.3, 0.3}, kRed)};
+  const Segmented distant = segment(render(far, true, 2.5));
+  ASSERT_GT(distant.features.obs.size(), 0u);
+  EXPECT_EQ(distant.stats.fine_voxels, 0u);
+  EXPECT_EQ(distant.stats.cells, distant.features.obs.size());
+}
+
+TEST(Segmentation, SegmentsAreNumberedFromZeroInRowOrder) {
+  const Segmented s = segment(render(touching_scenes()[0]));
+  std::int32_t next = 0;
+  for (const std::int32_t seg : s.features.obs.segment) {
+    ASSERT_LE(seg, next);
+    if (seg == next) ++next;
+  }
+  EXPECT_EQ(static_cast<std::size_t>(next), s.stats.segments);
+}
+
+TEST(Segmentation, DisabledLeavesEveryRowAlone) {
+  SegmentationConfig config;
+  config.enabled = false;
+  const Segmented s = segment(render(touching_scenes()[0]), config);
+  EXPECT_GT(s.features.obs.size(), 0u);
+  EXPECT_TRUE(s.features.obs.segment.empty());
+  EXPECT_EQ(s.stats.segments, 0u);
+}
+
+// Frames the feature stage leaves empty (all NaN, one point), and one that is a single plane.
+TEST(Segmentation, EmptyFramesGiveNoSegmentsAndNoError) {
+  RawCloud nan_cloud;
+  nan_cloud.width = 4;
+  nan_cloud.height = 2;
+  nan_cloud.xyz.assign(3 * 8, std::nanf(""));
+  RawCloud one_point;
+  one_point.width = one_point.height = 1;
+  one_point.xyz = {0.1f, 0.0f, 1.0f};
+  one_point.rgb = {10, 20, 30};
+  RawCloud plane;  // a wall 1 m ahead filling the view: all of it one plane
+  plane.width = 120;
+  plane.height = 90;
+  for (std::uint32_t v = 0; v < plane.height; ++v) {
+    for (std::uint32_t u = 0; u < plane.width; ++u) {
+      plane.xyz.insert(plane.xyz.end(), {0.005f * (static_cast<float>(u) - 60.0f),
+                                         0.005f * (static_cast<float>(v) - 45.0f), 1.0f});
+      plane.rgb.insert(plane.rgb.end(), {100, 100, 100});
+    }
+  }
+  for (const RawCloud* cloud : {&nan_cloud, &one_point}) {
+    Segmented s;
+    EXPECT_NO_THROW(s = segment(*cloud));
+    EXPECT_EQ(s.features.obs.size(), 0u);
+    EXPECT_TRUE(s.features.obs.segment.empty());
+    EXPECT_EQ(s.stats.segments, 0u);
+  }
+  // The feature stage keeps the wall's voxels (no support plane below them): one surface, one
+  // segment.
+  Segmented wall;
+  EXPECT_NO_THROW(wall = segment(plane));
+  EXPECT_EQ(wall.features.obs.segment.size(), wall.features.obs.size());
+  EXPECT_EQ(wall.stats.segments, wall.features.obs.size() > 0 ? 1u : 0u);
+}
+
+TEST(Segmentation, RefusesFeaturesOfAnotherCloud) {
+  const RawCloud cloud = render(touching_scenes()[0]);
+  FeatureResult features =
+      FeatureExtractor(FeaturesConfig{}).extract(cloud, Eigen::Isometry3d::Identity());
+  RawCloud other = cloud;
+  other.xyz.resize(other.xyz.size() - 3);
+  other.labels.clear();
+  other.rgb.clear();
+  other.width = static_cast<std::uint32_t>(other.xyz.size() / 3);
+  other.height = 1;
+  const Segmenter segmenter(SegmentationConfig{}, 0.03);
+  EXPECT_THROW(segmenter.segment(other, features), std::invalid_argument);
+  features.point_of_raw[0] = static_cast<std::int32_t>(features.obs.size());
+  EXPECT_THROW(segmenter.segment(cloud, features), std::invalid_argument);
+}
+
+TEST(Segmentation, RefusesParametersOutOfRangeByName) {
+  const auto refused = [](auto change, const std::string& name) {
+    SegmentationConfig config;
+    change(config);
+    try {
+      Segmenter(config, 0.03);
+      ADD_FAILURE() << name << " accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  };
+  refused([](SegmentationConfig& c) { c.concavity_tolerance = 0.0; },
+          "segmentation/concavity_tolerance");
+  refused([](SegmentationConfig& c) { c.concavity_tolerance = 95.0; },
+          "segmentation/concavity_tolerance");
+  refused([](SegmentationConfig& c) { c.smoothness = -0.1; }, "segmentation/smoothness");
+  refused([](SegmentationConfig& c) { c.smoothness = std::nan(""); }, "segmentation/smoothness");
+  refused([](SegmentationConfig& c) { c.subdivision = 0; }, "segmentation/subdivision");
+  refused([](SegmentationConfig& c) { c.subdivision = 9; }, "segmentation/subdivision");
+  refused([](SegmentationConfig& c) { c.depth_noise = -1e-3; }, "segmentation/depth_noise");
+  EXPECT_THROW(Segmenter(SegmentationConfig{}, 0.0), ConfigError);
+}
+
+}  // namespace
+}  // namespace signature_slam
