@@ -9,6 +9,7 @@
 # "<module>/<name>.hpp" through signature_slam_private.
 
 set(SIGNATURE_SLAM_CORE_SOURCES
+  src/common/config.cpp
   src/common/yaml_params.cpp
   src/display/colour_display.cpp
   src/display/ellipsoid.cpp
@@ -25,6 +26,7 @@ set(SIGNATURE_SLAM_CORE_SOURCES
   src/io/depth_image.cpp
   src/io/image_io.cpp
   src/io/pcd_io.cpp
+  src/io/pcd_write.cpp
   src/io/rgbd_sequence.cpp
   src/io/trajectory_io.cpp
   src/matching/decision.cpp
@@ -36,7 +38,6 @@ set(SIGNATURE_SLAM_CORE_SOURCES
   src/matching/map_sqlite.cpp
   src/matching/map_store.cpp
   src/pipeline/pipeline.cpp
-  src/pipeline/pipeline_config.cpp
   src/pipeline/pose_covariance.cpp
   src/pipeline/run_statistics.cpp
   src/sampler/cluster_draws.cpp
@@ -55,7 +56,6 @@ set(SIGNATURE_SLAM_SIM_SOURCES
   src/sim/camera.cpp
   src/sim/config.cpp
   src/sim/path.cpp
-  src/sim/pcd.cpp
   src/sim/scene.cpp
   src/sim/simulator.cpp
   src/sim/world.cpp)

@@ -77,9 +77,9 @@ void prepare_units(const Observations& obs, const SamplerConfig& config, Predict
     blocks = blocks || frame.unit_size(u) > 1;
   }
   if (blocks)
-    tables.reserve_marginal_norms(config.prior(), static_cast<std::size_t>(config.M) + n + 1);
+    tables.reserve_marginal_norms(config.prior, static_cast<std::size_t>(config.M) + n + 1);
   const double log_alpha = std::log(config.alpha);
-  const ClusterPrior prior = config.prior();
+  const ClusterPrior& prior = config.prior;
   for (std::size_t u = 0; u < frame.n_units; ++u) {
     const std::uint32_t b = frame.unit_size(u);
     frame.unit_log_new[u] = b == 1 ? frame.log_new[frame.first_point(u)]
@@ -120,16 +120,16 @@ void prepare_frame(const Observations& obs, const SamplerConfig& config, Predict
   frame.colour_bins = obs.has_colour() ? obs.colour_bins() : 0;
   frame.tables = &tables;
   tables.colour_k = frame.colour_bins > 0 ? obs.colour_k : 0;
-  tables.reserve_t_norms(config.nu0, static_cast<std::size_t>(config.M) + frame.n_points + 1);
+  tables.reserve_t_norms(config.prior.nu0, static_cast<std::size_t>(config.M) + frame.n_points + 1);
   frame.offsets.assign(frame.n_points + 1, 0);
   frame.bins.clear();
   frame.counts.clear();
   frame.log_coef.assign(frame.n_points, 0.0);
   if (frame.colour_bins > 0) {
-    const double v_q0 = config.q0 * frame.colour_bins;
-    if (tables.total.offset() != v_q0 || tables.per_bin.offset() != config.q0) {
+    const double v_q0 = config.prior.q0 * frame.colour_bins;
+    if (tables.total.offset() != v_q0 || tables.per_bin.offset() != config.prior.q0) {
       tables.total = LgammaTable(v_q0);
-      tables.per_bin = LgammaTable(config.q0);
+      tables.per_bin = LgammaTable(config.prior.q0);
     }
     // Largest count a cluster can hold: M auxiliary points and every point of the frame.
     const auto top = (static_cast<std::size_t>(config.M) + frame.n_points + 1) *
@@ -154,7 +154,7 @@ void prepare_frame(const Observations& obs, const SamplerConfig& config, Predict
   // The new-cluster term alpha p(x | G0): the predictive of empty statistics.
   const ClusterStats empty(frame.colour_bins);
   PredictiveCache prior_cache;
-  prior_cache.update(config.prior(), empty, tables);
+  prior_cache.update(config.prior, empty, tables);
   frame.log_new.resize(frame.n_points);
   const double log_alpha = std::log(config.alpha);
   for (std::size_t i = 0; i < frame.n_points; ++i) {

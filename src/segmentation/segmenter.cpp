@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "segmentation/cells.hpp"
 #include "segmentation/regions.hpp"
@@ -73,8 +74,8 @@ std::vector<std::int32_t> majority_by_row(const segmentation::RowPoints& points,
 
 }  // namespace
 
-Segmenter::Segmenter(const SegmentationConfig& config, double leaf) : config_(config), leaf_(leaf) {
-  config_.validate();
+Segmenter::Segmenter(Validated<SegmentationConfig> config, double leaf)
+    : config_(std::move(config)), leaf_(leaf) {
   require(leaf > 0.0 && std::isfinite(leaf), "features/leaf", "must be > 0 and finite");
 }
 
@@ -85,15 +86,15 @@ SegmentationStats Segmenter::segment(const RawCloud& cloud, FeatureResult& featu
   Observations& obs = features.obs;
   obs.segment.clear();
   const std::size_t rows = obs.size();
-  if (config_.enabled && rows > 0) {
+  if (config_->enabled && rows > 0) {
     // A tilt error of tolerance / (3 sqrt 2) per normal keeps the angle between two normals
     // within the tolerance at three standard deviations.
-    const double max_tilt = config_.concavity_tolerance * kDegToRad / (3.0 * std::sqrt(2.0));
+    const double max_tilt = config_->concavity_tolerance * kDegToRad / (3.0 * std::sqrt(2.0));
     const segmentation::Cells cells = segmentation::build_cells(
-        cloud, points, rows, leaf_, config_.subdivision, config_.depth_noise, max_tilt);
+        cloud, points, rows, leaf_, config_->subdivision, config_->depth_noise, max_tilt);
     segmentation::RegionStats regions;
     const std::vector<std::uint32_t> label =
-        segmentation::segment_cells(cloud, points, cells, config_, regions);
+        segmentation::segment_cells(cloud, points, cells, *config_, regions);
     obs.segment = majority_by_row(points, label, rows, cells.count(), stats.segments);
     stats.cells = cells.count();
     stats.fine_voxels = cells.fine_rows;

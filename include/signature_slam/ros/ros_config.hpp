@@ -19,32 +19,42 @@ struct RosConfig {
   std::string map_frame = "map";                                   // frame name
   std::string odom_frame = "odom";                                 // frame name
   std::string base_frame = "base_link";                            // frame name
-  std::string map_path;        // file, SQLite map loaded at start (if it exists) and saved to
-  double tf_timeout = 0.1;     // s, how long the node waits for a frame's transforms
-  int path_max_poses = 10000;  // poses, the ~path message keeps the latest this many
+  std::string map_path;           // file, SQLite map loaded at start (if it exists) and saved to
+  std::string mode = "mapping";   // name, "mapping" or "localization" (the map is not changed)
+  double tf_timeout = 0.1;        // s (wall clock), how long a frame waits for its transforms
+  double tf_rate = 20.0;          // Hz, rate of the map -> odom broadcast
+  double tf_tolerance = 0.1;      // s, map -> odom is stamped this far ahead (now + tolerance)
+  int sync_queue = 10;            // messages per input kept while pairing depth, colour, info
+  double sync_slop = 0.02;        // s, largest stamp spread of a paired depth/colour/info set
+  double input_timeout = 5.0;     // s (wall clock), no input this long is warned and diagnosed
+  double autosave_period = 60.0;  // s (wall clock), map saved this often by the worker; 0 = off
+  bool save_after_reset = false;  // switch, after ~reset the exit/autosave may replace map_path
+  int diagnostics_window = 30;    // frames, per-stage median times over the latest this many
+  int path_max_poses = 10000;     // poses, the ~path message keeps the latest this many
 
-  void validate() const {
-    require(input == "cloud" || input == "images", "ros/input",
-            "must be \"cloud\" or \"images\", got \"" + input + "\"");
-    require(!cloud_topic.empty(), "ros/cloud_topic", "must not be empty");
-    require(!map_frame.empty() && !odom_frame.empty() && !base_frame.empty(), "ros/*_frame",
-            "frame names must not be empty");
-    require(tf_timeout >= 0.0, "ros/tf_timeout", "must be >= 0");
-    require(path_max_poses >= 1, "ros/path_max_poses", "must be >= 1");
-  }
   template <class V>
   void visit(V&& v) {
-    v("input", input);
-    v("cloud_topic", cloud_topic);
+    v("input", input, one_of({"cloud", "images"}));
+    v("cloud_topic", cloud_topic, non_empty());
     v("depth_topic", depth_topic);
     v("colour_topic", colour_topic);
     v("info_topic", info_topic);
-    v("map_frame", map_frame);
-    v("odom_frame", odom_frame);
-    v("base_frame", base_frame);
+    v("map_frame", map_frame, non_empty());
+    v("odom_frame", odom_frame, non_empty());
+    v("base_frame", base_frame, non_empty());
     v("map_path", map_path);
-    v("tf_timeout", tf_timeout);
-    v("path_max_poses", path_max_poses);
+    v("mode", mode, one_of({"mapping", "localization"}));
+    // tf keeps 10 s of transforms: a longer wait could never find an older one.
+    v("tf_timeout", tf_timeout, between(0.0, 10.0));
+    v("tf_rate", tf_rate, positive() && at_most(1000.0));
+    v("tf_tolerance", tf_tolerance, between(0.0, 10.0));
+    v("sync_queue", sync_queue, at_least(1));
+    v("sync_slop", sync_slop, between(0.0, 10.0));
+    v("input_timeout", input_timeout, positive() && at_most(3600.0));
+    v("autosave_period", autosave_period, between(0.0, 1e6));
+    v("save_after_reset", save_after_reset);
+    v("diagnostics_window", diagnostics_window, at_least(1));
+    v("path_max_poses", path_max_poses, at_least(1));
   }
 };
 

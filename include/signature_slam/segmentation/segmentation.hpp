@@ -21,7 +21,6 @@
 // A row takes the segment of most of its raw points (ties: the segment found first).
 #pragma once
 
-#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -42,24 +41,14 @@ struct SegmentationConfig {
   // 1/m, Kinect depth noise sigma(z) = depth_noise z^2 (Khoshelham and Oude Elberink 2012).
   double depth_noise = 1.425e-3;
 
-  void validate() const {
-    require(concavity_tolerance > 0.0 && concavity_tolerance < 90.0,
-            "segmentation/concavity_tolerance", "must be in (0, 90) deg");
-    require(smoothness >= 0.0 && std::isfinite(smoothness), "segmentation/smoothness",
-            "must be >= 0 and finite");
-    require(subdivision >= 1 && subdivision <= 8, "segmentation/subdivision", "must be in [1, 8]");
-    require(depth_noise >= 0.0 && std::isfinite(depth_noise), "segmentation/depth_noise",
-            "must be >= 0 and finite");
-  }
-
   template <class V>
   void visit(V&& v) {
     v("enabled", enabled);
-    v("concavity_tolerance", concavity_tolerance);
+    v("concavity_tolerance", concavity_tolerance, greater_than(0.0) && less_than(90.0));
     v("sanity_check", sanity_check);
-    v("smoothness", smoothness);
-    v("subdivision", subdivision);
-    v("depth_noise", depth_noise);
+    v("smoothness", smoothness, non_negative());
+    v("subdivision", subdivision, between(1, 8));
+    v("depth_noise", depth_noise, non_negative());
   }
 };
 
@@ -76,9 +65,9 @@ struct SegmentationStats {
 
 class Segmenter {
  public:
-  /// Validates `config` (ConfigError naming the field). `leaf` (m, > 0) is the edge of the
-  /// feature stage's voxels.
-  Segmenter(const SegmentationConfig& config, double leaf);
+  /// `leaf` (m, > 0, the feature stage's features/leaf) is the edge of its voxels; a bad leaf
+  /// throws ConfigError naming it.
+  Segmenter(Validated<SegmentationConfig> config, double leaf);
 
   /// Writes features.obs.segment (0 .. segments - 1 per row) for the observations that `features`
   /// holds of `cloud` (the cloud it was extracted from), or clears it when disabled. A frame
@@ -86,10 +75,10 @@ class Segmenter {
   /// `features` does not belong to `cloud` (point_of_raw of another size or rows beyond obs).
   SegmentationStats segment(const RawCloud& cloud, FeatureResult& features) const;
 
-  const SegmentationConfig& config() const { return config_; }
+  const SegmentationConfig& config() const { return *config_; }
 
  private:
-  SegmentationConfig config_;
+  Validated<SegmentationConfig> config_;
   double leaf_;
 };
 
