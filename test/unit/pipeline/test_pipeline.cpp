@@ -273,11 +273,13 @@ TEST(Pipeline, DefaultYamlListsEveryKeyWithItsDefault) {
   const Validated<PipelineConfig> loaded = load_pipeline_config(yaml);
   const PipelineConfig defaults;
   EXPECT_EQ(yaml.keys("features"), field_names(defaults.features));
+  EXPECT_EQ(yaml.keys("segmentation"), field_names(defaults.segmentation));
   EXPECT_EQ(yaml.keys("sampler"), field_names(defaults.sampler));
   EXPECT_EQ(yaml.keys("decision"), field_names(defaults.decision));
   EXPECT_EQ(yaml.keys("ekf"), field_names(defaults.ekf));
   EXPECT_EQ(yaml.keys("pipeline"), field_names(defaults.pipeline));
   EXPECT_EQ(test::field_values(loaded->features), test::field_values(defaults.features));
+  EXPECT_EQ(test::field_values(loaded->segmentation), test::field_values(defaults.segmentation));
   EXPECT_EQ(test::field_values(loaded->sampler), test::field_values(defaults.sampler));
   EXPECT_EQ(test::field_values(loaded->pipeline), test::field_values(defaults.pipeline));
   std::vector<std::string> sections = PipelineConfig::sections();
