@@ -1,9 +1,10 @@
 # The ROS-free libraries, one folder per module in src/ and include/signature_slam/:
-#  - signature_slam_core: what a user links to do SLAM (common, io, features, sampler, matching,
-#    ekf, pipeline, display). Public headers need only Eigen; PCL, SQLite, yaml-cpp, libpng stay
-#    private (PCL headers only in io/pcd_io.cpp).
+#  - signature_slam_core: what a user links to do SLAM (common, io, features, segmentation,
+#    sampler, matching, ekf, pipeline, display). Public headers need only Eigen; PCL, SQLite,
+#    yaml-cpp, libpng stay private (PCL headers only in io/pcd_io.cpp).
 #  - signature_slam_sim: the simulated Kinect sequences (sim).
-#  - signature_slam_eval: metrics, association scoring and scene evaluation (eval), no PCL.
+#  - signature_slam_eval: metrics, association scoring and scene evaluation (eval); PCL's
+#    supervoxels + LCCP as the segmentation peer (lccp_reference.cpp).
 # The PCL reference chain that tests and benchmarks compare the features with
 # (src/eval/pcl_reference.cpp, the one heavy PCL template unit) is built with the tests only
 # (cmake/SignatureSlamTests.cmake), so the node and the tools never wait for it.
@@ -55,7 +56,10 @@ set(SIGNATURE_SLAM_CORE_SOURCES
   src/sampler/predictive_cache.cpp
   src/sampler/sampler.cpp
   src/sampler/score.cpp
-  src/sampler/split_merge.cpp)
+  src/sampler/split_merge.cpp
+  src/segmentation/cells.cpp
+  src/segmentation/regions.cpp
+  src/segmentation/segmenter.cpp)
 
 set(SIGNATURE_SLAM_SIM_SOURCES
   src/sim/camera.cpp
@@ -68,6 +72,7 @@ set(SIGNATURE_SLAM_SIM_SOURCES
 set(SIGNATURE_SLAM_EVAL_SOURCES
   src/eval/association_evaluation.cpp
   src/eval/clustering_metrics.cpp
+  src/eval/lccp_reference.cpp
   src/eval/scene_evaluation.cpp
   src/eval/trajectory_alignment.cpp
   src/eval/trajectory_metrics.cpp)
@@ -82,7 +87,7 @@ target_link_libraries(signature_slam_core
 add_library(signature_slam_sim SHARED ${SIGNATURE_SLAM_SIM_SOURCES})
 target_link_libraries(signature_slam_sim PUBLIC signature_slam_core)
 add_library(signature_slam_eval SHARED ${SIGNATURE_SLAM_EVAL_SOURCES})
-target_link_libraries(signature_slam_eval PUBLIC signature_slam_core)
+target_link_libraries(signature_slam_eval PUBLIC signature_slam_core PRIVATE ${PCL_LIBRARIES})
 
 foreach(lib core sim eval)
   set(target signature_slam_${lib})

@@ -112,3 +112,10 @@ features:
   fpfh_radius: 0.10         # m, neighbourhood of SPFH and FPFH weighting (>= normal_radius; cost grows with it)
   colour_neighbours: 10     # points; k_c, neighbours per colour signature, the point itself included
   threads: 2                # threads, OpenMP threads of the search, normal, FPFH, colour stages
+segmentation:                  # label-free over-segmentation ahead of the sampler (docs/model.md section 1b)
+  enabled: true                # switch; segments as the sampler's units of assignment (false: every voxel alone)
+  concavity_tolerance: 10.0    # deg, in (0, 90); neighbouring planes closer than this join even when concave
+  sanity_check: true           # switch; LCCP's sanity criterion on connections along the planes' intersection
+  smoothness: 0.1              # cell edges, >= 0; slack of the step test between neighbouring planes
+  subdivision: 4               # cells per voxel edge, 1-8, where the depth noise allows (leaf / 4 = 7.5 mm)
+  depth_noise: 1.425e-3        # 1/m, >= 0; Kinect depth noise sigma(z) = depth_noise z^2

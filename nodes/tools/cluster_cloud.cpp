@@ -1,4 +1,5 @@
-// cluster_cloud: features + one sampler step on one PCD (the clustering-quality tool).
+// cluster_cloud: features, segmentation and one sampler step on one PCD (the clustering-quality
+// tool), and PCL's supervoxels + LCCP on the same PCD scored the same way (the peer).
 #include <cstdio>
 #include <string>
 
@@ -7,6 +8,7 @@
 #include "json.hpp"
 #include "signature_slam/common/stopwatch.hpp"
 #include "signature_slam/display/colour_display.hpp"
+#include "signature_slam/eval/lccp_reference.hpp"
 #include "signature_slam/eval/scene_evaluation.hpp"
 #include "signature_slam/io/pcd_io.hpp"
 #include "signature_slam/pipeline/pipeline.hpp"
@@ -16,8 +18,9 @@ namespace {
 using namespace signature_slam;
 
 const char* const kDescription =
-    "  Runs the feature stage and one step of the SMC sampler on one PCD (the map frame is the\n"
-    "  sensor frame). --config reads the features, sampler and pipeline (seed) sections of a\n"
+    "  Runs the feature stage, the segmentation and one step of the SMC sampler on one PCD (the\n"
+    "  map frame is the sensor frame). --config reads the features, segmentation, sampler and\n"
+    "  pipeline (seed) sections of a YAML file.\n"
     "  YAML file. --evaluate scores the clusters against the PCD's `label` field (mOSD object\n"
     "  level: table parts one class, label L >= 20 object L / 10) on the voxels whose majority\n"
     "  label is an object; points the pipeline dropped count as one extra cluster. It also gives\n"
@@ -26,11 +29,13 @@ const char* const kDescription =
     "  the sampler missed a better partition, below it the model prefers the output.\n"
     "  --colour-within-objects (an oracle, with --evaluate) counts each colour signature over\n"
     "  neighbours of the point's own labelled object (a cloud without colour has none to count).\n"
+    "  --lccp (with --evaluate) also runs PCL's supervoxels + LCCP (lccp_reference.hpp) on the\n"
+    "  finite points and scores its segments the same way, timed in the same run.\n"
     "  --out writes the output points coloured by cluster. The last line is one JSON object.";
 
 struct Options {
   std::string pcd, config, out;
-  bool evaluate = false, colour_within_objects = false;
+  bool evaluate = false, colour_within_objects = false, lccp = false;
 };
 
 bool is_object(std::int64_t object) {
@@ -49,6 +54,20 @@ cli::Json log_posteriors(const FeatureResult& features, const FrameResult& clust
           {"output_without_straddling", score(without_straddling(output, objects, is_object))}};
 }
 
+// PCL's supervoxels + LCCP on the finite points of `cloud`, scored like the clusters.
+cli::Json lccp_scores(const RawCloud& cloud, double leaf) {
+  const Stopwatch watch;
+  const std::vector<std::uint32_t> segments = lccp_segment(cloud);
+  const double ms = watch.ms();
+  const std::vector<std::int64_t> labels(segments.begin(), segments.end());
+  const SceneScores s = evaluate_point_labels(cloud, labels, leaf, mosd_object_label, is_object);
+  return {{"ari", s.scores.ari},
+          {"homogeneity", s.scores.homogeneity},
+          {"completeness", s.scores.completeness},
+          {"clusters_on_objects", s.clusters},
+          {"ms", ms}};
+}
+
 int run(const Options& o) {
   const Validated<PipelineConfig> config = load_pipeline_config(cli::config_source(o.config));
   const RawCloud cloud = load_pcd(o.pcd);
@@ -59,9 +78,9 @@ int run(const Options& o) {
     throw std::invalid_argument("--colour-within-objects needs --evaluate");
   }
   const FeatureExtractor extractor(config.section(&PipelineConfig::features));
+  const Segmenter segmenter(config.section(&PipelineConfig::segmentation), config->features.leaf);
   SmcSampler sampler(config.section(&PipelineConfig::sampler));
   Rng rng(static_cast<Rng::result_type>(config->pipeline.seed));
-  const Stopwatch total;
   FeatureResult features = extractor.extract(cloud, Eigen::Isometry3d::Identity());
   const std::vector<std::int64_t> objects =
       o.evaluate ? object_of_rows(cloud, features, mosd_object_label) : std::vector<std::int64_t>{};
@@ -69,12 +88,14 @@ int run(const Options& o) {
     features.obs.colour_counts =
         colour_signatures_within_groups(features.obs, features.rgb, objects);
   }
+  const SegmentationStats segmentation = segmenter.segment(cloud, features);
   const Stopwatch sampling;
   const FrameResult clustering = sampler.step(features.obs, rng);
   const double sampling_ms = sampling.ms();
   cli::Json out;
   out["clusters"] = clustering.clusters.size();
   out["points"] = features.obs.size();
+  out["segments"] = segmentation.segments;
   if (o.evaluate) {
     const SceneScores s = evaluate_scene(cloud, features, clustering.clusters,
                                          config->features.leaf, mosd_object_label, is_object);
@@ -86,11 +107,15 @@ int run(const Options& o) {
     out["clusters_on_objects"] = s.clusters;
     out["log_posterior"] = log_posteriors(features, clustering, objects, config->sampler);
   }
+  if (o.lccp) out["lccp"] = lccp_scores(cloud, config->features.leaf);
   if (!o.out.empty()) {
     features.rgb = cluster_rgb(features.obs.size(), clustering.clusters, 60);
     save_features_pcd(o.out, features);
   }
-  out["ms"] = {{"features", features.ms.total}, {"sampling", sampling_ms}, {"total", total.ms()}};
+  out["ms"] = {{"features", features.ms.total},
+               {"segmentation", segmentation.ms},
+               {"sampling", sampling_ms},
+               {"total", features.ms.total + segmentation.ms + sampling_ms}};
   cli::print_line(out);
   return 0;
 }
@@ -105,6 +130,8 @@ int main(int argc, char** argv) {
   auto* evaluate = app.add_flag("--evaluate", o.evaluate, "score against the label field");
   app.add_flag("--colour-within-objects", o.colour_within_objects,
                "with --evaluate: colour signatures within each labelled object (an oracle)")
+      ->needs(evaluate);
+  app.add_flag("--lccp", o.lccp, "with --evaluate: PCL's supervoxels + LCCP scored the same way")
       ->needs(evaluate);
   app.add_option("--out", o.out, "PCD of the output points coloured by cluster");
   return cli::run_tool(app, argc, argv, [&] { return run(o); });

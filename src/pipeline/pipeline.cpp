@@ -85,6 +85,7 @@ Pipeline::Pipeline(const Validated<PipelineConfig>& config, const Eigen::Isometr
     : config_(*config),
       rng_(static_cast<Rng::result_type>(config->pipeline.seed)),
       features_(config.section(&PipelineConfig::features)),
+      segmenter_(config.section(&PipelineConfig::segmentation), config->features.leaf),
       sampler_(config.section(&PipelineConfig::sampler)),
       map_(checked(std::move(map))),
       decision_(config.section(&PipelineConfig::decision), map_),
@@ -116,6 +117,10 @@ FrameReport Pipeline::process(const RawCloud& cloud, const Eigen::Isometry3d& T_
   watch = Stopwatch();
   report.features = features_.extract(cloud, T_frame_camera);  // Algorithm 2, lines 2-3
   report.ms.features = watch.ms();
+
+  watch = Stopwatch();
+  report.segmentation = segmenter_.segment(cloud, report.features);  // docs/model.md section 1b
+  report.ms.segmentation = watch.ms();
 
   watch = Stopwatch();
   FrameResult clustering = sampler_.step(report.features.obs, rng_);  // line 4

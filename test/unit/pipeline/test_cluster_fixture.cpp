@@ -107,10 +107,13 @@ std::string one_step(const RawCloud& cloud) {
   return describe(features, sampler.step(features.obs, rng).clusters);
 }
 
-// Frames 30, 31 and 32 of room_loop through Pipeline::process at the defaults.
+// Frames 30, 31 and 32 of room_loop through Pipeline::process at the defaults, without the
+// segmentation stage (recorded before it existed; with it the clusters change on purpose).
 std::string pipeline_frames() {
   const std::vector<SimulatedFrame> frames = room_frames({30, 31, 32});
-  Pipeline pipeline(PipelineConfig{}, kinect_mounting(room_loop()));
+  PipelineConfig config;
+  config.segmentation.enabled = false;
+  Pipeline pipeline(config, kinect_mounting(room_loop()));
   std::ostringstream s;
   for (const SimulatedFrame& f : frames) {
     const FrameReport r = pipeline.process(f.cloud, f.T_odom_base);

@@ -396,6 +396,79 @@ TEST(Sampler, GibbsSweepsSampleTheExactPartitionPosterior) {
   }
 }
 
+// With segments (docs/model.md section 1b) the sweeps move a segment's points together: the
+// partition of a first frame is then a draw from the same exact posterior restricted to the
+// partitions that keep each segment whole. Five points, the first two one segment: the 15
+// partitions of 5 points with points 0 and 1 together, enumerated over all 52.
+TEST(Sampler, BlockMovesOverSegmentsSampleTheRestrictedExactPosterior) {
+  SamplerConfig cfg;
+  cfg.L = 1;
+  cfg.S = 12;
+  cfg.threads = 1;
+  cfg.alpha = 1.0;
+  cfg.prior.mu0 = Eigen::Vector3d(0.04, 0.0, 1.0);
+  cfg.prior.kappa0 = 0.5;
+  cfg.prior.nu0 = 6.0;
+  cfg.prior.psi0 = Eigen::Matrix3d::Identity() * 0.0008;
+  constexpr int kPoints = 5;
+  Observations obs;
+  obs.positions.resize(kPoints, 3);
+  obs.positions << 0.0, 0.0, 1.0, 0.01, 0.01, 1.0, 0.02, 0.01, 1.0, 0.05, 0.0, 1.02, 0.08, -0.02,
+      1.0;
+  obs.angles.resize(kPoints);
+  obs.angles << 0.2, 0.25, 0.4, 0.3, 0.9;
+  obs.colour_counts.resize(kPoints, 2);
+  obs.colour_counts << 2, 0, 2, 0, 1, 1, 0, 2, 0, 2;
+  obs.colour_k = 2;
+  obs.segment = {0, 0, 1, 2, 3};
+  std::map<std::vector<int>, double> exact;
+  double total = 0.0;
+  int partitions = 0;
+  std::vector<int> labels(kPoints, 0);
+  for (int code = 0; code < 625; ++code) {  // labels 1..4 in base 5, restricted growth strings
+    bool valid = true;
+    int top = 0;
+    for (int i = 1, c = code; i < kPoints; ++i, c /= 5) {
+      labels[static_cast<std::size_t>(i)] = c % 5;
+      valid = valid && labels[static_cast<std::size_t>(i)] <= top + 1;
+      top = std::max(top, labels[static_cast<std::size_t>(i)]);
+    }
+    if (!valid) continue;
+    ++partitions;
+    if (labels[0] != labels[1]) continue;
+    double log_p = 0.0;
+    for (int k = 0; k <= top; ++k) {
+      std::vector<int> members;
+      for (int i = 0; i < kPoints; ++i)
+        if (labels[static_cast<std::size_t>(i)] == k) members.push_back(i);
+      log_p += std::log(cfg.alpha) + std::lgamma(static_cast<double>(members.size())) +
+               log_marginal(cfg.prior, obs, members);
+    }
+    exact[labels] = std::exp(log_p);
+    total += std::exp(log_p);
+  }
+  ASSERT_EQ(partitions, 52);
+  ASSERT_EQ(exact.size(), 15u);
+  double largest = 0.0;
+  for (const auto& entry : exact) largest = std::max(largest, entry.second / total);
+  ASSERT_LT(largest, 0.5);
+  std::map<std::vector<int>, int> counts;
+  const int runs = 2000;
+  Rng rng(78);
+  for (int r = 0; r < runs; ++r) {
+    SmcSampler sampler(cfg);
+    ++counts[canonical(predicted_labels(sampler.step(obs, rng), kPoints))];
+  }
+  int outside = runs;
+  for (const auto& [partition, p] : exact) {
+    const double prob = p / total;
+    const double freq = static_cast<double>(counts[partition]) / runs;
+    outside -= counts[partition];
+    EXPECT_NEAR(freq, prob, 5.0 * std::sqrt(prob * (1.0 - prob) / runs) + 0.005);
+  }
+  EXPECT_EQ(outside, 0);  // never a partition that splits the segment
+}
+
 TEST(Sampler, SameSeedSameOutputWhateverTheThreads) {
   Rng data_rng(14);
   const Scene a = draw_scene(separated(), 80, data_rng);
