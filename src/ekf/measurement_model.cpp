@@ -1,5 +1,5 @@
 // Measurement model of the EKF: a landmark's position in the base frame, its inverse (landmark
-// initialisation) and the measurement noise (MODEL.md section 7; thesis 5.3).
+// initialisation) and the measurement noise (docs/model.md section 7).
 #include <cmath>
 
 #include "ekf/error.hpp"

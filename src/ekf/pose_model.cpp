@@ -1,5 +1,5 @@
 // Pose models of the EKF: the invariant retraction, odometry composition, motion Jacobians and
-// odometry noise (MODEL.md section 7; thesis 5.3). Each Jacobian's derivation is beside it.
+// odometry noise (docs/model.md section 7). Each Jacobian's derivation is beside it.
 #include <cmath>
 
 #include "ekf/error.hpp"

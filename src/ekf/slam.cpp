@@ -1,5 +1,5 @@
-// EkfSlam: construction, prediction (MODEL.md section 7), accessors and the storage of the joint
-// covariance (its lower triangle only, so that every update keeps it exactly symmetric).
+// EkfSlam: construction, prediction (docs/model.md section 7), accessors and the storage of the
+// joint covariance (its lower triangle only, so that every update keeps it exactly symmetric).
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>

@@ -1,5 +1,5 @@
 // EkfSlam: measurement updates, landmark insertion through the inverse measurement model and
-// eviction (MODEL.md section 7; thesis 5.3). Only the pose and the observed landmark blocks of H
+// eviction (docs/model.md section 7). Only the pose and the observed landmark blocks of H
 // are non-zero, so one update costs O(n^2) for n state entries, not O(n^3).
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>

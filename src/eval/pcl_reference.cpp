@@ -8,9 +8,9 @@
 #define PCL_NO_PRECOMPILE
 #include "eval/pcl_reference.hpp"
 
+#include <pcl/ModelCoefficients.h>
 #include <pcl/features/fpfh_omp.h>
 #include <pcl/features/normal_3d_omp.h>
-#include <pcl/ModelCoefficients.h>
 #include <pcl/filters/filter.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>

@@ -1,6 +1,5 @@
-// Colour signatures c_n: the colour bins of the colour_k nearest points counted (thesis 4.1,
-// "the count of different color signatures between a point and its k nearest neighbors";
-// MODEL.md section 1, c).
+// Colour signatures c_n: the colour bins of the colour_k nearest points counted (docs/model.md
+// section 1, c).
 #include <algorithm>
 
 #include "features/stages.hpp"

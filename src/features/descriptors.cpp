@@ -1,4 +1,4 @@
-// Surface normals, FPFH and the angular scalar (thesis 4.1 "fpfh [22]"; MODEL.md section 1, a).
+// Surface normals, FPFH and the angular scalar (docs/model.md section 1, a).
 // The FPFH arithmetic is that of pcl::FPFHEstimation (Rusu 2009) so that the result can be
 // checked against PCL; only the neighbour search is shared and the work laid out for speed.
 #include <Eigen/Eigenvalues>

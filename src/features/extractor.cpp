@@ -1,5 +1,5 @@
 // FeatureExtractor: the stages of features/stages.hpp chained into one frame's observations
-// (thesis Algorithm 2 lines 2-3, Figure 10; MODEL.md section 1).
+// (docs/model.md sections 1 and 8, step 2).
 #include <stdexcept>
 #include <string>
 #include <utility>

@@ -1,4 +1,4 @@
-// The optional filters of the feature pipeline (thesis Figure 10: "Stat removal", "RANSAC"):
+// The optional filters of the feature pipeline (docs/model.md section 1):
 // statistical outlier removal, removal of dominant planes (floor, walls, table top) and the
 // plane contacts given back. The arithmetic follows pcl::StatisticalOutlierRemoval and
 // pcl::SACSegmentation (RANSAC, least-squares refit), checked against them in

@@ -1,6 +1,5 @@
-// Range crop, non-finite removal and the voxel grid in one pass over the raw cloud (thesis 4.1,
-// Figure 10 "Downsampling"; docs/model.md section 1, stages 1-2), and the colour bins of the
-// colour signature.
+// Range crop, non-finite removal and the voxel grid in one pass over the raw cloud
+// (docs/model.md section 1, stages 1-2), and the colour bins of the colour signature.
 //
 // The pass hashes each point's voxel; in an organised cloud neighbouring pixels mostly share a
 // voxel, so the last voxel is checked first and the table is consulted about once per voxel and

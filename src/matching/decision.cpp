@@ -1,5 +1,5 @@
 // The decision layer: candidates from the map's R*Tree, divergence gating, greedy one-to-one
-// matching by score, merge or creation (decision.hpp; MODEL.md section 6).
+// matching by score, merge or creation (decision.hpp; docs/model.md section 6).
 #include "signature_slam/matching/decision.hpp"
 
 #include <algorithm>

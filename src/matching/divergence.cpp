@@ -1,4 +1,4 @@
-// Closed-form divergences of MODEL.md section 5.
+// Closed-form divergences of docs/model.md section 5.
 #include "signature_slam/matching/divergence.hpp"
 
 #include <Eigen/Eigenvalues>

@@ -115,7 +115,7 @@ FrameReport Pipeline::process(const RawCloud& cloud, const Eigen::Isometry3d& T_
       (tracking ? ekf_.T_map_base() : T_odom_base_) * ekf_.T_base_camera();
 
   watch = Stopwatch();
-  report.features = features_.extract(cloud, T_frame_camera);  // Algorithm 2, lines 2-3
+  report.features = features_.extract(cloud, T_frame_camera);  // docs/model.md section 8, step 2
   report.ms.features = watch.ms();
 
   watch = Stopwatch();

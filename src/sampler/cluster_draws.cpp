@@ -1,4 +1,5 @@
-// Posterior draws of theta and auxiliary points z ~ F(. | theta) (MODEL.md section 3, T = T2 o T1).
+// Posterior draws of theta and auxiliary points z ~ F(. | theta) (docs/model.md section 3, T = T2 o
+// T1).
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <cmath>

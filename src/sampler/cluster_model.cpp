@@ -1,5 +1,5 @@
 // Sufficient statistics, posterior and reference log predictives of one cluster
-// (MODEL.md section 2).
+// (docs/model.md section 2).
 #include "signature_slam/sampler/cluster_model.hpp"
 
 #include <Eigen/Cholesky>

@@ -68,7 +68,7 @@ struct Cluster {
   int n_frame = 0;       // points of the current frame
   double log_urn = 0.0;  // log(m + n_frame)
   bool alive = true;
-  ClusterStats stats;  // auxiliary points z plus the frame's points (MODEL.md section 3)
+  ClusterStats stats;  // auxiliary points z plus the frame's points (docs/model.md section 3)
   PredictiveCache cache;
   double log_f = 0.0;        // log f(stats), valid when log_f_valid
   bool log_f_valid = false;  // cleared whenever stats change
@@ -87,23 +87,23 @@ struct Particle {
   std::vector<Cluster> clusters;
   std::vector<int> assignment;  // cluster slot of each point of the frame
   double log_weight = 0.0;      // normalised across particles after each frame
-  double increment = 0.0;       // log w_t of the current frame (MODEL.md section 4)
+  double increment = 0.0;       // log w_t of the current frame (docs/model.md section 4)
   std::uint64_t evaluations = 0;
 };
 
 /// A slot for a cluster born in this frame: the lowest dead slot, or a new one at the end.
 std::size_t open_cluster(Particle& p, int colour_bins);
 
-/// Deletion and transition at the start of a frame (MODEL.md section 3, steps 1-2).
+/// Deletion and transition at the start of a frame (docs/model.md section 3, steps 1-2).
 void age_particle(Particle& p, const SamplerConfig& config, const ClusterPrior& prior,
                   int colour_bins, int colour_k, Rng& rng);
-/// Sequential pass, S - 1 rejuvenation sweeps, size update (MODEL.md section 3, steps 3-5;
+/// Sequential pass, S - 1 rejuvenation sweeps, size update (docs/model.md section 3, steps 3-5;
 /// section 4, incremental weight).
 void sample_frame(Particle& p, const Frame& frame, const SamplerConfig& config,
                   const ClusterPrior& prior, Rng& rng);
 /// `moves` split-merge Metropolis-Hastings moves on the frame's partition (a local form of Dahl
 /// 2003's sequentially-allocated merge-split, within `radius` m of a random point); they leave
-/// the frame's assignment posterior invariant (MODEL.md section 3, step 4).
+/// the frame's assignment posterior invariant (docs/model.md section 3, step 4).
 void split_merge(Particle& p, const Frame& frame, const ClusterPrior& prior, double alpha,
                  double radius, int moves, Rng& rng);
 

@@ -1,4 +1,4 @@
-// One particle through one frame: deletion and transition (MODEL.md section 3, steps 1-2), the
+// One particle through one frame: deletion and transition (docs/model.md section 3, steps 1-2), the
 // collapsed sequential assignment with its incremental weight, S - 1 Gibbs sweeps, size update.
 #include <algorithm>
 #include <cmath>
@@ -123,7 +123,7 @@ struct Sweeper {
     join(k == p.clusters.size() ? open_cluster(p, frame.colour_bins) : k, u);
   }
 
-  // One Gibbs move of unit u: remove, rescore, reassign (MODEL.md section 3, step 4).
+  // One Gibbs move of unit u: remove, rescore, reassign (docs/model.md section 3, step 4).
   void move(std::size_t u, Rng& rng) {
     const std::uint32_t i = frame.first_point(u);
     const std::uint32_t b = frame.unit_size(u);
@@ -222,8 +222,8 @@ void sample_frame(Particle& p, const Frame& frame, const SamplerConfig& config,
   p.increment = 0.0;
   p.evaluations = 0;
   // Sequential pass over the units: log w_t = sum_u log sum_k P(B_u -> k) f(B_u | ...), the urn
-  // probability normalised by the rising factorial of alpha + the urn mass (MODEL.md section 4;
-  // docs/model.md section 1b).
+  // probability normalised by the rising factorial of alpha + the urn mass (docs/model.md section
+  // 4; docs/model.md section 1b).
   for (std::size_t u = 0; u < frame.n_units; ++u) {
     const std::uint32_t first = frame.first_point(u);
     const double top = sw.score(u, first > 0 ? p.assignment[first - 1] : -1);

@@ -1,4 +1,4 @@
-// Cached constants of a cluster's log posterior predictive (MODEL.md section 2, "Cost"): the
+// Cached constants of a cluster's log posterior predictive (docs/model.md section 2, "Cost"): the
 // per-point evaluation is a 3x3 triangular solve, two logarithms and table look-ups.
 #include "sampler/predictive_cache.hpp"
 
@@ -102,14 +102,15 @@ double log_marginal_union(const ClusterPrior& prior, const ClusterStats& a, cons
 
 void PredictiveCache::update(const ClusterPrior& prior, const ClusterStats& stats,
                              const PredictiveTables& tables) {
-  // Position part of the posterior (MODEL.md section 2), without building ClusterPosterior.
+  // Position part of the posterior (docs/model.md section 2), without building ClusterPosterior.
   const double n = stats.n();
   const double kappa = prior.kappa0 + n;
   const Eigen::Vector3d offset = stats.mean() - prior.mu0;
   const Eigen::Vector3d mu = prior.mu0 + (n / kappa) * offset;
   const Eigen::Matrix3d& sc = stats.scatter();
   const double shrink = prior.kappa0 * n / kappa;
-  // Student-t of MODEL.md section 2: dof nu_n - d + 1, scale Psi_n (kappa_n + 1) / (kappa_n dof).
+  // Student-t of docs/model.md section 2: dof nu_n - d + 1, scale Psi_n (kappa_n + 1) / (kappa_n
+  // dof).
   t_dof_ = prior.nu0 + n - kDim + 1.0;
   t_power_ = 0.5 * (t_dof_ + kDim);
   inv_dof_ = 1.0 / t_dof_;

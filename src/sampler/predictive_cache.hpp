@@ -38,7 +38,7 @@ struct PredictiveTables {
   double t_norm(std::size_t n, double dof) const;
   /// Fills t_norms for n = 0 .. count - 1.
   void reserve_t_norms(double nu0, std::size_t count);
-  // The terms of log f(X) (MODEL.md section 2, "Marginal likelihood") that depend on n alone,
+  // The terms of log f(X) (docs/model.md section 2, "Marginal likelihood") that depend on n alone,
   // indexed by n: -(n d / 2) log pi + (d / 2) log(kappa0 / kappa_n) + (nu0 / 2) log det Psi0
   // + log Gamma_3(nu_n / 2) - log Gamma_3(nu0 / 2) + a0 log b0 - lgamma(a0) + lgamma(a_n).
   std::vector<double> marginal_norms;
@@ -56,7 +56,7 @@ double log_marginal_union(const ClusterPrior& prior, const ClusterStats& a, cons
                           const PredictiveTables& tables);
 
 /// Constants of one cluster's log predictive, recomputed only when its statistics change
-/// (MODEL.md section 2, "Cost"): t location, inverse Cholesky factor and normaliser, the
+/// (docs/model.md section 2, "Cost"): t location, inverse Cholesky factor and normaliser, the
 /// Dirichlet-multinomial total term, the Lomax parameters.
 class PredictiveCache {
  public:
@@ -84,7 +84,7 @@ class PredictiveCache {
   double bound_const_ = 0.0;  // t_const + Lomax at a = 0: the value's bound without the t decay
 };
 
-// Inline: it is evaluated O(L S N K) times per frame (MODEL.md section 2, "Cost").
+// Inline: it is evaluated O(L S N K) times per frame (docs/model.md section 2, "Cost").
 inline double PredictiveCache::log_predictive(const double* s, const SparseColour& c, double a,
                                               const std::vector<std::int32_t>& colour,
                                               const PredictiveTables& tables, double floor,

@@ -1,5 +1,5 @@
-// The SMC sampler over frames (MODEL.md section 4): particles aged and sampled in parallel, each
-// with its own generator seeded from the caller's, weights in log space, systematic resampling
+// The SMC sampler over frames (docs/model.md section 4): particles aged and sampled in parallel,
+// each with its own generator seeded from the caller's, weights in log space, systematic resampling
 // when the ESS falls under ess_fraction * L, the best particle's clusters as the output.
 #include "signature_slam/sampler/sampler.hpp"
 

@@ -1,4 +1,4 @@
-// Split-merge moves on one frame's partition (MODEL.md section 3, step 4): a local form of the
+// Split-merge moves on one frame's partition (docs/model.md section 3, step 4): a local form of the
 // sequentially allocated merge-split sampler of Dahl (2003, "An improved merge-split sampler for
 // conjugate Dirichlet process mixture models") on the Generalized Polya Urn of the frame.
 //

@@ -1,4 +1,4 @@
-// Library-wide data types shared by the pipeline stages (thesis Algorithm 2).
+// Library-wide data types shared by the pipeline stages (docs/model.md section 8).
 // No PCL and no ROS here: every module and every user of the library can include it.
 #pragma once
 
@@ -38,8 +38,8 @@ using Positions = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
 /// Row-major N x V colour-bin counts: point n's signature is contiguous.
 using ColourCounts = Eigen::Matrix<std::int32_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-/// One frame's observations x_n = (s_n, c_n, a_n) (MODEL.md section 1), as a structure of arrays
-/// so that the sampler reads them without per-point copies.
+/// One frame's observations x_n = (s_n, c_n, a_n) (docs/model.md section 1), as a structure of
+/// arrays so that the sampler reads them without per-point copies.
 struct Observations {
   Positions positions;              // m, map frame, N x 3 (s)
   ColourCounts colour_counts;       // counts, N x V, each row sums to colour_k (c); 0 x 0 if none
@@ -56,7 +56,7 @@ struct Observations {
   int colour_bins() const { return static_cast<int>(colour_counts.cols()); }
 };
 
-/// Sufficient statistics of a set of observations (MODEL.md section 2): a running mean and
+/// Sufficient statistics of a set of observations (docs/model.md section 2): a running mean and
 /// scatter rather than raw sums, for conditioning.
 struct SufficientStats {
   double n = 0.0;                                     // points (real-valued: decayed merges)
@@ -66,7 +66,7 @@ struct SufficientStats {
   double angle_sum = 0.0;                             // sum a
 };
 
-/// A cluster of one frame as the sampler outputs it (thesis 4.3; MODEL.md section 4, "Output").
+/// A cluster of one frame as the sampler outputs it (docs/model.md section 4, "Output").
 struct ClusterSummary {
   std::uint64_t id = 0;                          // stable while the cluster lives, never reused
   std::size_t n_points = 0;                      // points of this frame in the cluster

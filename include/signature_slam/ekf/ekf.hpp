@@ -1,4 +1,4 @@
-// EKF-SLAM over matched environment signatures (MODEL.md section 7; thesis 5.3).
+// EKF-SLAM over matched environment signatures (docs/model.md section 7).
 //
 // State: the robot pose T_map_base and the 3-D positions of the active landmarks in the map
 // frame, with their full joint covariance. Two pose models: "planar" (x, y, yaw; a wheeled base

@@ -1,5 +1,5 @@
-// The motion and measurement models of the EKF (MODEL.md section 7) with their Jacobians, as free
-// functions so that tests check each one against finite differences.
+// The motion and measurement models of the EKF (docs/model.md section 7) with their Jacobians, as
+// free functions so that tests check each one against finite differences.
 //
 // Right-invariant error state (Barrau & Bonnabel, "An EKF-SLAM algorithm with consistency
 // properties", 2015): the pose and the landmarks form one group element, and the true state is

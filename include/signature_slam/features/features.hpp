@@ -1,5 +1,5 @@
 // Features: a Kinect cloud becomes one frame's observations x_n = (s_n, c_n, a_n)
-// (thesis 4.1, Algorithm 2 lines 2-3, Figure 10; MODEL.md section 1). No PCL in this header.
+// (docs/model.md sections 1 and 8, step 2). No PCL in this header.
 //
 // Stages, in order (each one only reduces the set of points):
 //  1. range crop on the depth z (sensor frame) and removal of non-finite points: NaN (invalid

@@ -1,4 +1,4 @@
-// The decision layer (thesis 4.4, Algorithm 2 lines 5-12; MODEL.md section 6): matches the
+// The decision layer (docs/model.md section 6): matches the
 // clusters of a frame to stored landmarks or makes them new landmarks.
 //
 // Per frame:

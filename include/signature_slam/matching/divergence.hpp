@@ -1,5 +1,5 @@
 // The five closed-form divergences between an observed cluster o and a stored landmark l
-// (MODEL.md section 5; thesis 4.4). Every function checks its arguments and throws
+// (docs/model.md section 5). Every function checks its arguments and throws
 // std::invalid_argument naming the problem; none returns NaN.
 #pragma once
 
@@ -12,7 +12,8 @@ namespace signature_slam {
 /// leaving any covariance of a real cluster (eigenvalues >> 1e-8 m^2) untouched.
 inline constexpr double kCovarianceFloor = 1e-8;
 
-/// The divergence vector of one (observation, landmark) pair, in the order of thesis 4.4.
+/// The divergence vector of one (observation, landmark) pair, in the order of docs/model.md
+/// section 5.
 struct DivergenceVector {
   double gaussian_kl = 0.0;     // nats, KL(N_o || N_l)
   double gaussian_w2 = 0.0;     // m, 2-Wasserstein distance W2(N_o, N_l) (square root of W2^2)
@@ -21,7 +22,7 @@ struct DivergenceVector {
   double categorical_kl = 0.0;  // nats, KL(Cat_o || Cat_l); 0 when neither has colour
 };
 
-/// A point-estimate signature (MODEL.md section 2): what the divergences compare.
+/// A point-estimate signature (docs/model.md section 2): what the divergences compare.
 struct SignatureView {
   Eigen::Vector3d mean;          // m
   Eigen::Matrix3d covariance;    // m^2, symmetric positive semi-definite

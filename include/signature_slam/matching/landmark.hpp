@@ -1,4 +1,4 @@
-// One stored landmark: an environment signature (MODEL.md section 2 point estimates) with the
+// One stored landmark: an environment signature (docs/model.md section 2 point estimates) with the
 // bookkeeping the decision layer and the map store need. Stored in float: 7 significant digits
 // are a micrometre at 10 m and far below the spread of any cluster, and halve the map's size.
 #pragma once

@@ -1,7 +1,7 @@
-// The per-frame pipeline of the thesis's Algorithm 2 (Figure 9): odometry prediction, features,
-// segmentation (docs/model.md section 1b), clustering, matching against the landmark map, EKF
-// update. No ROS: the node and process_bag both feed it clouds and odometry and publish what it
-// reports.
+// The per-frame pipeline of docs/model.md section 8 (the thesis's Algorithm 2): odometry
+// prediction, features, segmentation (docs/model.md section 1b), clustering, matching against the
+// landmark map, EKF update. No ROS: the node and process_bag both feed it clouds and odometry and
+// publish what it reports.
 #pragma once
 
 #include <Eigen/Geometry>

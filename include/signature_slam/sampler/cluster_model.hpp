@@ -1,4 +1,4 @@
-// One cluster of the environment-signature mixture (MODEL.md section 2): the conjugate prior
+// One cluster of the environment-signature mixture (docs/model.md section 2): the conjugate prior
 // G0 = NIW x Dir x Gamma, incremental sufficient statistics, the posterior, the three log
 // posterior predictives (Student-t, Dirichlet-multinomial, Lomax), and posterior draws of theta
 // and of auxiliary points. The sampler's cached predictive is private to it.
@@ -15,7 +15,7 @@
 
 namespace signature_slam {
 
-/// Hyper-parameters of G0 (MODEL.md section 2), d = 3. The defaults are for Kinect clouds in
+/// Hyper-parameters of G0 (docs/model.md section 2), d = 3. The defaults are for Kinect clouds in
 /// metres at a 3 cm voxel: objects are about 5-30 cm across, scenes about 1-3 m deep, colour
 /// signatures of ~10 counts over ~10 bins, angle signatures about 0..2. Their keys are in the
 /// sampler's section.
@@ -57,8 +57,8 @@ struct SparseColour {
   int nonzero = 0;
 };
 
-/// Incremental sufficient statistics of a cluster (MODEL.md section 2): running mean and scatter
-/// (Welford), integer colour-bin counts, angle sum. add/remove are O(d^2 + nonzero bins).
+/// Incremental sufficient statistics of a cluster (docs/model.md section 2): running mean and
+/// scatter (Welford), integer colour-bin counts, angle sum. add/remove are O(d^2 + nonzero bins).
 class ClusterStats {
  public:
   /// `colour_bins` = V, or 0 when colour is not modelled.
@@ -111,7 +111,7 @@ class ClusterStats {
   double angle_sum_ = 0.0;
 };
 
-/// The NIW x Dir x Gamma posterior given statistics (MODEL.md section 2).
+/// The NIW x Dir x Gamma posterior given statistics (docs/model.md section 2).
 struct ClusterPosterior {
   double kappa = 0.0;                             // kappa_n
   double nu = 0.0;                                // nu_n
@@ -135,15 +135,15 @@ double log_student_t(const Eigen::Vector3d& x, double dof, const Eigen::Vector3d
 double log_dirichlet_multinomial(const Eigen::VectorXi& c, const Eigen::VectorXd& q);
 /// log Lomax(a | shape, rate) = log(shape rate^shape / (rate + a)^(shape + 1)), a >= 0.
 double log_lomax(double a, double shape, double rate);
-/// The full posterior predictive of one point (MODEL.md section 2); `c` empty = no colour term.
-/// Reference implementation (lgamma per call); the sampler uses PredictiveCache.
+/// The full posterior predictive of one point (docs/model.md section 2); `c` empty = no colour
+/// term. Reference implementation (lgamma per call); the sampler uses PredictiveCache.
 double log_predictive(const ClusterPosterior& post, const Eigen::Vector3d& s,
                       const Eigen::VectorXi& c, double a);
 
 /// log of the marginal likelihood of a cluster's points, integral prod_i F(x_i | theta) G0(dtheta)
 /// in closed form (NIW, Dirichlet-multinomial and Gamma-exponential evidences), without the
-/// multinomial coefficients k_c! / prod c_j! (the same for every partition; MODEL.md section 2).
-/// It equals the chain rule of the posterior predictives over the points in any order; 0 for
+/// multinomial coefficients k_c! / prod c_j! (the same for every partition; docs/model.md section
+/// 2). It equals the chain rule of the posterior predictives over the points in any order; 0 for
 /// empty statistics. `colour` false leaves the colour term out (a frame without colour).
 double log_marginal(const ClusterPrior& prior, const ClusterStats& stats, bool colour);
 
@@ -157,8 +157,8 @@ struct Theta {
 
 /// theta ~ NIW(mu_n, kappa_n, nu_n, Psi_n) x Dir(q_n) x Gamma(a_n, b_n).
 Theta draw_theta(const ClusterPosterior& post, Rng& rng);
-/// Adds `m` points z ~ F(. | theta) to `out` (MODEL.md section 3, T1); each colour signature has
-/// `colour_k` counts (0 = no colour drawn).
+/// Adds `m` points z ~ F(. | theta) to `out` (docs/model.md section 3, T1); each colour signature
+/// has `colour_k` counts (0 = no colour drawn).
 void add_auxiliary_points(const Theta& theta, int m, int colour_k, Rng& rng, ClusterStats& out);
 
 }  // namespace signature_slam

@@ -1,5 +1,5 @@
 // The dependent Dirichlet-process mixture over frames and its Sequential Monte Carlo sampler
-// (MODEL.md sections 3-4; thesis section 4.3, Algorithm 3).
+// (docs/model.md sections 3-4).
 #pragma once
 
 #include <Eigen/Core>
@@ -66,7 +66,7 @@ struct FrameResult {
 /// log p(z, x) of a partition z of one frame's points, the frame taken as the sampler's first
 /// (no earlier clusters): the urn prior times the clusters' closed-form marginals,
 ///   -sum_{i < N} log(alpha + i) + sum_k [ log alpha + lgamma(n_k) + log_marginal(x_k) ]
-/// (MODEL.md section 3 with no earlier clusters; section 2), the target of the first frame's
+/// (docs/model.md section 3 with no earlier clusters; section 2), the target of the first frame's
 /// sweeps and split-merge moves, without the multinomial coefficients no partition changes.
 /// Higher is more probable under the model: it tells whether a partition the sampler did not
 /// output (e.g. the ground truth) is one it should have found. `cluster_of_row[i]` labels row i;
@@ -76,7 +76,7 @@ double log_partition_posterior(const Observations& obs,
                                const std::vector<std::int64_t>& cluster_of_row,
                                const SamplerConfig& config);
 
-/// Keeps L particles between frames; `step` runs one frame (MODEL.md sections 3-4).
+/// Keeps L particles between frames; `step` runs one frame (docs/model.md sections 3-4).
 /// Cluster ids: a cluster born in frame t (counting from 1, empty frames included) gets
 /// (t << 32) + the lowest index of its points in that frame. Ids are never reused by a later
 /// frame and coincide across particles that grouped an object alike.

@@ -116,8 +116,7 @@ TEST(FeaturesBadInput, HugeFiniteCoordinatesAreRefused) {
       FeatureExtractor(small_config()).extract(cloud, Eigen::Isometry3d::Identity());
       ADD_FAILURE() << huge << " accepted";
     } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("voxel index overflow"), std::string::npos)
-          << e.what();
+      EXPECT_NE(std::string(e.what()).find("voxel index overflow"), std::string::npos) << e.what();
     }
   }
 }

@@ -1,7 +1,7 @@
-// The decision layer on constructed signatures: the thesis's Figure 14 cases (a new colour at the
-// same place, an object moved beyond the gate), one-to-one matching by score, candidates from the
-// spatial index, the decayed merge against a batch computation, sessions across a save and load,
-// config checks and bad clusters.
+// The decision layer on constructed signatures: the thesis's Figure 14 cases (docs/model.md section
+// 6) (a new colour at the same place, an object moved beyond the gate), one-to-one matching by
+// score, candidates from the spatial index, the decayed merge against a batch computation, sessions
+// across a save and load, config checks and bad clusters.
 #include <gtest/gtest.h>
 #include <stdlib.h>
 

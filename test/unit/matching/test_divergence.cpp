@@ -1,6 +1,6 @@
-// The five closed-form divergences of MODEL.md section 5: zero at identical arguments, symmetry
-// of W2 and H^2, hand-worked 1-D and diagonal values, Monte Carlo and quadrature checks, the
-// covariance floor, and refusal of bad input.
+// The five closed-form divergences of docs/model.md section 5: zero at identical arguments,
+// symmetry of W2 and H^2, hand-worked 1-D and diagonal values, Monte Carlo and quadrature checks,
+// the covariance floor, and refusal of bad input.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>

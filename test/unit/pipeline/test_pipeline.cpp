@@ -1,6 +1,6 @@
-// The pipeline facade (Algorithm 2) on a short simulated sequence: deterministic for a seed,
-// reports that agree with themselves, a pose that follows the truth, ids continuing after a map is
-// saved and reloaded (lifelong), and frames without points handled.
+// The pipeline facade (docs/model.md section 8) on a short simulated sequence: deterministic for a
+// seed, reports that agree with themselves, a pose that follows the truth, ids continuing after a
+// map is saved and reloaded (lifelong), and frames without points handled.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>

@@ -1,7 +1,7 @@
 // log_partition_posterior (sampler.hpp) against the sequential form of the same probability:
 // points taken one by one, each joining an earlier cluster k with probability n_k / (alpha + i)
 // times the reference posterior predictive given k's earlier points, or opening a cluster with
-// alpha / (alpha + i) times the prior predictive (MODEL.md sections 2-3). log_predictive holds
+// alpha / (alpha + i) times the prior predictive (docs/model.md sections 2-3). log_predictive holds
 // the multinomial coefficient k_c! / prod c_j!, which the score leaves out, so it is taken off.
 #include <gtest/gtest.h>
 

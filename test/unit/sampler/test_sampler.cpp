@@ -1,5 +1,5 @@
-// The SMC sampler (MODEL.md sections 3-4) on data drawn from the model itself: recovery of known
-// clusters, cluster death and id stability across frames, the incremental weight against its
+// The SMC sampler (docs/model.md sections 3-4) on data drawn from the model itself: recovery of
+// known clusters, cluster death and id stability across frames, the incremental weight against its
 // closed form, determinism, weights and ESS, bad input.
 #include <gtest/gtest.h>
 
@@ -30,7 +30,7 @@ struct Scene {
   std::vector<std::int64_t> truth;
 };
 
-// Points drawn from F(. | theta_k) (MODEL.md section 2), in random order; colour_k = 10.
+// Points drawn from F(. | theta_k) (docs/model.md section 2), in random order; colour_k = 10.
 Scene draw_scene(const std::vector<TrueCluster>& clusters, int per_cluster, Rng& rng,
                  bool colour = true) {
   const int v = static_cast<int>(clusters.front().delta.size());
@@ -261,7 +261,7 @@ TEST(Sampler, FrameWithoutColourAfterColourFrames) {
 }
 
 // First frame, two points, L = S = 1: the incremental weight is
-// log p(x1 | G0) + log[(1 p(x2 | x1) + alpha p(x2 | G0)) / (1 + alpha)] (MODEL.md section 4),
+// log p(x1 | G0) + log[(1 p(x2 | x1) + alpha p(x2 | G0)) / (1 + alpha)] (docs/model.md section 4),
 // computed here with the reference predictives.
 TEST(Sampler, IncrementalWeightIsTheSequentialPredictive) {
   SamplerConfig cfg;

@@ -1,6 +1,6 @@
 // The split-merge kernel alone (src/sampler/split_merge.cpp; white-box, through the sampler's
 // private header): chains of split-merge moves only, without Gibbs sweeps, end in the exact
-// posterior of the frame's assignment (MODEL.md section 3), enumerated here with the reference
+// posterior of the frame's assignment (docs/model.md section 3), enumerated here with the reference
 // predictives; with a radius that holds every point and with one that holds only the
 // neighbours of a point (the local form), in a first frame and beside a cluster from an earlier
 // frame (urn size m, auxiliary points z), which the moves leave alone.
