@@ -236,15 +236,18 @@ def sweep_report(rows):
     return lines + [""]
 
 
-def write_benchmarks(lines):
+def write_benchmarks(lines, begin=BEGIN, end=END,
+                     title="Evaluation on simulated sequences (scripts/benchmark)"):
+    """Replaces the generated block between `begin` and `end` in BENCHMARKS.md, or appends it
+    under a new section `title`."""
     path = os.path.join(ROOT, "BENCHMARKS.md")
     text = open(path).read()
-    block = "\n".join([BEGIN, ""] + lines + [END])
-    if BEGIN in text:
-        head, rest = text.split(BEGIN, 1)
-        text = head + block + rest.split(END, 1)[1]
+    block = "\n".join([begin, ""] + lines + [end])
+    if begin in text:
+        head, rest = text.split(begin, 1)
+        text = head + block + rest.split(end, 1)[1]
     else:
-        text = text.rstrip() + "\n\n## Evaluation on simulated sequences (scripts/benchmark)\n\n" + block + "\n"
+        text = text.rstrip() + f"\n\n## {title}\n\n" + block + "\n"
     with open(path, "w") as f:
         f.write(text)
 

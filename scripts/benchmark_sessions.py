@@ -173,17 +173,8 @@ def report(first, rows, other, load):
 
 
 def write_benchmarks(lines):
-    path = os.path.join(bench.ROOT, "BENCHMARKS.md")
-    text = open(path).read()
-    block = "\n".join([BEGIN, ""] + lines + [END])
-    if BEGIN in text:
-        head, rest = text.split(BEGIN, 1)
-        text = head + block + rest.split(END, 1)[1]
-    else:
-        text = text.rstrip() + "\n\n## Lifelong use: relocalisation, localisation mode, sessions " \
-                               "(scripts/benchmark --sessions)\n\n" + block + "\n"
-    with open(path, "w") as f:
-        f.write(text)
+    bench.write_benchmarks(lines, BEGIN, END, "Lifelong use: relocalisation, localisation mode, "
+                                              "sessions (scripts/benchmark --sessions)")
 
 
 def main():
