@@ -328,22 +328,28 @@ std::vector<int> canonical(const std::vector<std::int64_t>& labels) {
   return out;
 }
 
+// One particle, many sweeps, and a prior that spreads the posterior over many partitions (so
+// that the exact-posterior tests below have power).
+SamplerConfig exact_posterior_config() {
+  SamplerConfig cfg;
+  cfg.L = 1;
+  cfg.S = 12;
+  cfg.threads = 1;
+  cfg.alpha = 1.0;
+  cfg.prior.mu0 = Eigen::Vector3d(0.04, 0.0, 1.0);
+  cfg.prior.kappa0 = 0.5;
+  cfg.prior.nu0 = 6.0;
+  cfg.prior.psi0 = Eigen::Matrix3d::Identity() * 0.0008;
+  return cfg;
+}
+
 // After many rejuvenation sweeps (split-merge moves, then a Gibbs sweep; the moves alone are
 // checked in test_split_merge) the partition of a first frame is a draw from the exact posterior
 // p(partition | x) ∝ alpha^K prod_k (n_k - 1)! p(x_k) (CRP prior x collapsed marginals),
 // enumerated here over the 15 partitions of 4 points. Frequencies within 5 binomial standard
 // errors (plus 0.005 for the finite burn-in).
 TEST(Sampler, GibbsSweepsSampleTheExactPartitionPosterior) {
-  SamplerConfig cfg;
-  cfg.L = 1;
-  cfg.S = 12;
-  cfg.threads = 1;
-  cfg.alpha = 1.0;
-  // A prior that spreads the posterior over many partitions (so that the test has power).
-  cfg.prior.mu0 = Eigen::Vector3d(0.04, 0.0, 1.0);
-  cfg.prior.kappa0 = 0.5;
-  cfg.prior.nu0 = 6.0;
-  cfg.prior.psi0 = Eigen::Matrix3d::Identity() * 0.0008;
+  const SamplerConfig cfg = exact_posterior_config();
   Observations obs;
   obs.positions.resize(4, 3);
   obs.positions << 0.0, 0.0, 1.0, 0.02, 0.01, 1.0, 0.05, 0.0, 1.02, 0.08, -0.02, 1.0;
@@ -401,15 +407,7 @@ TEST(Sampler, GibbsSweepsSampleTheExactPartitionPosterior) {
 // partitions that keep each segment whole. Five points, the first two one segment: the 15
 // partitions of 5 points with points 0 and 1 together, enumerated over all 52.
 TEST(Sampler, BlockMovesOverSegmentsSampleTheRestrictedExactPosterior) {
-  SamplerConfig cfg;
-  cfg.L = 1;
-  cfg.S = 12;
-  cfg.threads = 1;
-  cfg.alpha = 1.0;
-  cfg.prior.mu0 = Eigen::Vector3d(0.04, 0.0, 1.0);
-  cfg.prior.kappa0 = 0.5;
-  cfg.prior.nu0 = 6.0;
-  cfg.prior.psi0 = Eigen::Matrix3d::Identity() * 0.0008;
+  const SamplerConfig cfg = exact_posterior_config();
   constexpr int kPoints = 5;
   Observations obs;
   obs.positions.resize(kPoints, 3);
