@@ -425,7 +425,8 @@ template <class C>
 struct HasSections<C, std::void_t<decltype(std::declval<C&>().visit_sections(
                           std::declval<const SectionProbe&>()))>> : std::true_type {};
 
-// A `validate()` member is the mechanism before rules lived in `visit`; it would never be called.
+// Detects a `validate()` member, which a config struct must not have: field rules live in `visit`,
+// cross-field checks in `validate_relations`, and `validate()` would never be called.
 template <class C, class = void>
 struct HasValidate : std::false_type {};
 template <class C>

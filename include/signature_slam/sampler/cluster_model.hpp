@@ -32,10 +32,10 @@ struct ClusterPrior {
   // m^2, Psi0: NIW scale; prior mean of Sigma Psi0 / (nu0 - 4) = (2 cm)^2 I, an object part at a
   // 3 cm voxel.
   Eigen::Matrix3d psi0 = Eigen::Matrix3d::Identity() * 0.0184;
-  // counts, q0: symmetric Dirichlet per colour bin; smaller values cut printed objects along
-  // their prints, larger ones merge touching objects (BENCHMARKS.md, clustering).
+  // counts, q0: symmetric Dirichlet prior count per colour bin; how flat a cluster's colour
+  // distribution is held (docs/model.md section 9.3).
   double q0 = 4.0;
-  double a0 = 2.0;  // a0: shape of the Gamma prior of lambda
+  double a0 = 2.0;  // dimensionless, a0: shape of the Gamma prior of lambda
   double b0 = 1.0;  // angle units, b0: rate of that prior; prior mean lambda = 2 (mean angle 0.5)
 
   template <class V>

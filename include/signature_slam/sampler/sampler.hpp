@@ -21,7 +21,7 @@ struct SamplerConfig {
   double alpha = 1.0;  // points, alpha: DP concentration, the weight of a new cluster in the urn
   double rho = 0.5;    // probability, rho: each remembered point is forgotten per frame (deletion)
   int M = 20;          // points, M: auxiliary points per cluster in the transition (memory)
-  int L = 4;           // particles, L; more did not raise the ARI (BENCHMARKS.md, sampler)
+  int L = 4;           // particles, L: particles of the sequential Monte Carlo
   int S = 2;           // sweeps per frame, S: the sequential pass plus S - 1 rejuvenation sweeps
   // moves, split-merge proposals per rejuvenation sweep, on the clusters born in the frame.
   int split_merge = 40;

@@ -1,7 +1,7 @@
-// The decision layer on constructed signatures: the thesis's Figure 14 cases (docs/model.md section
-// 6) (a new colour at the same place, an object moved beyond the gate), one-to-one matching by
-// score, candidates from the spatial index, the decayed merge against a batch computation, sessions
-// across a save and load, config checks and bad clusters.
+// The decision layer on constructed signatures: the cases of docs/model.md section 6 (the
+// thesis's Figure 14, see section 10: a new colour at the same place, an object moved beyond the
+// gate), one-to-one matching by score, candidates from the spatial index, the decayed merge
+// against a batch computation, sessions across a save and load, config checks and bad clusters.
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
@@ -41,7 +41,8 @@ constexpr int kYellow = 2;
 constexpr int kBlue = 7;
 
 TEST(Decision, SamePlaceDifferentColourBecomesNewLandmark) {
-  // Figure 14, pictures 1-2: a yellow folder replaced by a blue trash can of about the same size.
+  // docs/model.md section 6 (thesis Figure 14, pictures 1-2): a yellow folder replaced by a blue
+  // trash can of about the same size.
   MapStore map;
   DecisionLayer layer(DecisionConfig{}, map);
   const auto first = layer.process({cluster(kPlace, kYellow)}, 100);
@@ -61,8 +62,9 @@ TEST(Decision, SamePlaceDifferentColourBecomesNewLandmark) {
 }
 
 TEST(Decision, ObjectMovedBeyondTheGateBecomesNewLandmark) {
-  // Figure 14, pictures 3-4: the same folder moved. Within the gate and the W2 threshold it is
-  // the same landmark; 1 m away (gate 0.8 m) no landmark is even a candidate.
+  // docs/model.md section 6 (thesis Figure 14, pictures 3-4): the same folder moved. Within the
+  // gate and the W2 threshold it is the same landmark; 1 m away (gate 0.8 m) no landmark is even a
+  // candidate.
   MapStore map;
   DecisionLayer layer(DecisionConfig{}, map);
   const std::uint64_t id = layer.process({cluster(kPlace, kYellow)}, 1)[0].landmark_id;

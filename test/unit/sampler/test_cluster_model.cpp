@@ -395,8 +395,8 @@ TEST(ClusterModel, PosteriorDrawsMatchAnalyticMoments) {
   EXPECT_LT((mu_mean - post.mu).norm(), 5.0 * std::sqrt(e_sigma.trace() / post.kappa / draws));
   EXPECT_LT((sigma_sum / draws - e_sigma).norm(), 0.03 * scale);
   EXPECT_LT((mu_cov - e_sigma / post.kappa).norm(), 0.03 * scale / post.kappa);
-  // Dirichlet: mean q / Q, Cov = (diag(q) Q - q q^T) / (Q^2 (Q + 1)) (docs/model.md section 9.1
-  // corrects the thesis's eq. 3).
+  // Dirichlet: mean q / Q, Cov = (diag(q) Q - q q^T) / (Q^2 (Q + 1)), the covariance as
+  // corrected in docs/model.md section 9.1 (a positive variance).
   const double total = post.q.sum();
   const Eigen::Vector3d d_mean = delta_sum / draws;
   const Eigen::Matrix3d d_cov = delta_outer / draws - d_mean * d_mean.transpose();
