@@ -14,7 +14,7 @@ sampler:
                     0.0, 0.0184, 0.0,
                     0.0, 0.0, 0.0184]  # m^2; Psi0, NIW scale, row-major 3x3: prior mean Sigma = (2 cm)^2 I
   prior_colour_counts: 4.0      # counts; q0, symmetric Dirichlet prior per colour bin
-  prior_angle_shape: 2.0        # a0, Gamma shape of the angle rate lambda
+  prior_angle_shape: 2.0        # dimensionless; a0, Gamma shape of the angle rate lambda
   prior_angle_rate: 1.0         # angle units; b0, Gamma rate of lambda (prior mean lambda = 2)
   ess_fraction: 0.5         # fraction of L; resample when ESS < ess_fraction * L
   threads: 2                # threads over particles; output does not depend on it
@@ -51,7 +51,6 @@ ekf:
   gate_chi2: 11.345          # dimensionless: Mahalanobis^2 gate on an association (chi2, 3 dof, 99 %)
   max_active_landmarks: 500  # landmarks: cap on the landmarks in the filter state
   eviction_age_s: 60.0       # s: a landmark unseen this long leaves the state (re-enters when re-observed)
-# Default parameters of signature_slam, one top-level section per module (its kSection).
 pipeline:
   seed: 1                    # integer: seed of the one random generator of a run
   min_landmark_points: 30    # points: smaller clusters are shown but never become landmarks
@@ -82,7 +81,7 @@ ros:
   map_frame: map                                      # frame: the fixed frame of the map and the pose
   odom_frame: odom                                    # frame: odometry (tf odom -> base_frame)
   base_frame: base_link                               # frame: the robot base (tf base_frame -> cloud frame: camera extrinsics)
-  map_path: ""                                        # file: SQLite map, loaded at start if it exists, saved at exit and on ~save_map
+  map_path: ""                                        # file: SQLite map, loaded at start if it exists; in mapping mode saved at exit, every autosave_period and on ~save_map; never written in localization mode
   mode: mapping                                       # name: "mapping", or "localization" (landmarks correct the pose; the map is never changed nor written)
   tf_timeout: 0.1                                     # s (wall clock): how long a frame waits for its transforms before it is skipped, <= 10
   tf_rate: 20.0                                       # Hz: rate of the map -> odom broadcast (identity until the first estimate)
@@ -105,7 +104,7 @@ features:
   plane_count: 3            # planes, at most this many removed, largest first
   plane_distance: 0.02      # m, RANSAC inlier distance to the plane
   plane_depth_noise: 0.0    # 1/m, depth noise sigma(z) = this z^2 (Kinect: 1.425e-3); the band widens to 3 sigma(z) beyond plane_distance; 0: off
-  plane_iterations: 200     # iterations, RANSAC per plane
+  plane_iterations: 200     # iterations, RANSAC draws per plane at most (it stops sooner at 99 % confidence)
   plane_min_points: 500     # points, a smaller plane is kept and stops the removal
   plane_contact_height: 0.005  # m, plane inliers farther than this from it that touch a kept point stay (object bases); >= plane_distance: off
   normal_radius: 0.075      # m, neighbourhood of the normal PCA

@@ -1,6 +1,5 @@
-# Parameters of the simulated Kinect sequences (simulate_bag --config, simulate_sequence --config).
-# Seeded Kinect simulator (simulate_sequence, simulate_bag, benchmarks). The seed is not here:
-# each tool takes --seed.
+# Parameters of the seeded Kinect simulator (simulate_bag --config, simulate_sequence --config,
+# the benchmarks). The seed is not here: each tool takes --seed.
 simulator:
   # Scene
   layout: one_room            # name: one_room, or two_rooms side by side along x joined by a door
