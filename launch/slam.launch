@@ -18,6 +18,7 @@
   <arg name="base_frame" default="" doc="ros/base_frame"/>
   <arg name="map_path" default="" doc="ros/map_path: SQLite map, loaded at start if it exists, saved at exit, every autosave period and on ~save_map"/>
   <arg name="mode" default="" doc="ros/mode: mapping or localization"/>
+  <arg name="start" default="" doc="pipeline/start: relocalize (find the robot in a loaded map) or origin"/>
   <arg name="use_odometry" default="" doc="pipeline/use_odometry: true or false"/>
   <arg name="use_sim_time" default="" doc="/use_sim_time: true to follow /clock (a bag played with clock)"/>
   <arg name="rviz" default="false" doc="start rviz with rviz_config"/>
@@ -39,6 +40,7 @@
     <param if="$(eval arg('base_frame') != '')" name="ros/base_frame" value="$(arg base_frame)"/>
     <param if="$(eval arg('map_path') != '')" name="ros/map_path" type="str" value="$(arg map_path)"/>
     <param if="$(eval arg('mode') != '')" name="ros/mode" value="$(arg mode)"/>
+    <param if="$(eval arg('start') != '')" name="pipeline/start" value="$(arg start)"/>
     <param if="$(eval arg('use_odometry') != '')" name="pipeline/use_odometry" type="bool" value="$(arg use_odometry)"/>
   </group>
 

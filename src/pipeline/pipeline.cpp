@@ -61,14 +61,8 @@ std::vector<bool> rows_at_border(const RawCloud& cloud, const FeatureResult& fea
   return cut;
 }
 
-// The map's landmarks must have the features' colour bins (or none: clouds without colour).
 MapStore checked(MapStore map) {
-  const int bins = map.colour_bins();
-  if (bins > 0 && bins != kColourBins) {
-    throw std::invalid_argument("the map's landmarks have " + std::to_string(bins) +
-                                " colour bins, the features make " + std::to_string(kColourBins) +
-                                ": a map of another version of the colour signature");
-  }
+  Pipeline::check_map(map);
   return map;
 }
 
@@ -94,6 +88,15 @@ Pipeline::Pipeline(const Validated<PipelineConfig>& config, const Eigen::Isometr
                    config.section(&PipelineConfig::decision), config->ekf.model()),
       local_decision_(config.section(&PipelineConfig::decision), local_map_) {
   if (config_.pipeline.start == "relocalize") start_search();
+}
+
+void Pipeline::check_map(const MapStore& map) {
+  const int bins = map.colour_bins();
+  if (bins > 0 && bins != kColourBins) {
+    throw std::invalid_argument("the map's landmarks have " + std::to_string(bins) +
+                                " colour bins, the features make " + std::to_string(kColourBins) +
+                                ": a map of another version of the colour signature");
+  }
 }
 
 FrameReport Pipeline::process(const RawCloud& cloud, const Eigen::Isometry3d& T_odom_base) {

@@ -13,7 +13,7 @@ MapKeeper::MapKeeper(std::string path, double autosave_period_s, bool save_after
       period_(std::chrono::duration_cast<Clock::duration>(
           std::chrono::duration<double>(autosave_period_s))),
       save_after_reset_(save_after_reset),
-      last_save_(now) {}
+      last_save_(now.time_since_epoch().count()) {}
 
 MapStore MapKeeper::load(std::string& log) const {
   log.clear();
@@ -37,7 +37,7 @@ void MapKeeper::on_reset() {
 
 std::string MapKeeper::save(const MapStore& map, Clock::time_point now) {
   map.save(path_);
-  last_save_ = now;
+  last_save_ = now.time_since_epoch().count();
   return std::to_string(map.size()) + " landmarks saved to " + path_;
 }
 
@@ -54,10 +54,10 @@ std::string MapKeeper::save_requested(const MapStore& map) {
 
 std::optional<std::string> MapKeeper::autosave(const MapStore& map, Clock::time_point now) {
   if (path_.empty() || read_only_ || period_ == Clock::duration::zero() ||
-      now - last_save_ < period_)
+      now - last_save() < period_)
     return std::nullopt;
   if (!may_replace()) {
-    last_save_ = now;
+    last_save_ = now.time_since_epoch().count();
     if (std::exchange(refusal_told_, true)) return std::nullopt;
     return "autosave skipped: ~reset cleared the map, and " + path_ +
            " holds the earlier session's (set ~ros/save_after_reset, or call ~save_map)";
@@ -82,8 +82,19 @@ std::string MapKeeper::save_at_exit(const MapStore* map) {
   }
 }
 
+std::string MapKeeper::enter_read_only(const MapStore* map) {
+  if (read_only_) return "localisation mode already";
+  std::string done = save_at_exit(map);
+  read_only_ = true;
+  return done;
+}
+
+MapKeeper::Clock::time_point MapKeeper::last_save() const {
+  return Clock::time_point(Clock::duration(last_save_.load()));
+}
+
 double MapKeeper::since_last_save(Clock::time_point now) const {
-  return std::chrono::duration<double>(now - last_save_).count();
+  return std::chrono::duration<double>(now - last_save()).count();
 }
 
 }  // namespace signature_slam::ros_glue

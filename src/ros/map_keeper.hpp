@@ -6,6 +6,7 @@
 // No ROS here, so that the rules are unit-tested.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <optional>
 #include <string>
@@ -29,7 +30,9 @@ class MapKeeper {
   void on_reset();
   /// Localisation mode: while set, no save of any kind writes the file.
   void set_read_only(bool read_only) { read_only_ = read_only; }
-  bool read_only() const { return read_only_; }
+  /// Into localisation mode during a run: first saves what mapping added (`map`, null before the
+  /// first frame) by the rules of the exit save, then no more saves; returns what was done.
+  std::string enter_read_only(const MapStore* map);
   /// ~save_map: saves (throws MapFileError on failure) and returns what was done.
   std::string save_requested(const MapStore& map);
   /// An autosave when the period has passed since the last save; returns a message when it
@@ -45,14 +48,15 @@ class MapKeeper {
 
  private:
   bool may_replace() const { return !reset_ || save_after_reset_ || owns_file_; }
+  Clock::time_point last_save() const;
   std::string save(const MapStore& map, Clock::time_point now);
 
   std::string path_;
   Clock::duration period_;
   bool save_after_reset_;
-  Clock::time_point last_save_;
-  bool reset_ = false;      // ~reset was called in this run
-  bool owns_file_ = false;  // the file at path_ holds the session after the reset
+  std::atomic<Clock::rep> last_save_;  // Clock ticks; read by the diagnostics thread
+  bool reset_ = false;                 // ~reset was called in this run
+  bool owns_file_ = false;             // the file at path_ holds the session after the reset
   bool refusal_told_ = false;
   bool read_only_ = false;  // localisation mode
 };

@@ -22,10 +22,9 @@ std::optional<Eigen::Isometry3d> lookup(const tf2::BufferCore& tf, const std::st
 
 SlamDriver::SlamDriver(const Validated<PipelineConfig>& config, FrameNames names,
                        MapStore initial_map, MapMode mode)
-    : config_(config),
-      names_(std::move(names)),
-      initial_map_(std::move(initial_map)),
-      mode_(mode) {}
+    : config_(config), names_(std::move(names)), initial_map_(std::move(initial_map)), mode_(mode) {
+  Pipeline::check_map(initial_map_);
+}
 
 void SlamDriver::set_mode(MapMode mode) {
   mode_ = mode;
@@ -69,7 +68,10 @@ std::optional<FrameReport> SlamDriver::process(const RawCloud& cloud, std::size_
     return std::nullopt;
   }
   if (!pipeline_) {
-    pipeline_ = std::make_unique<Pipeline>(config_, *T_base_camera, std::move(initial_map_));
+    // Built with identity extrinsics, set just below: with the map checked at construction the
+    // constructor cannot throw, so the loaded map is never lost to a bad first transform.
+    pipeline_ =
+        std::make_unique<Pipeline>(config_, Eigen::Isometry3d::Identity(), std::move(initial_map_));
     pipeline_->set_mode(mode_);
     if (start_pose_) pipeline_->set_pose(start_pose_->first, start_pose_->second);
   }

@@ -50,10 +50,12 @@ SlamNode::SlamNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       std::move(initial), mode_);
   path_.header.frame_id = ros_config_.map_frame;
   advertise();
-  worker_ = std::thread(&SlamNode::work, this);
   subscribe();
   start_timers();
   log_start(map_log);
+  // Last: a constructor that throws (e.g. an image transport that is not installed) must not
+  // leave a running thread behind. Input that arrives before it waits in the slot.
+  worker_ = std::thread(&SlamNode::work, this);
 }
 
 SlamNode::~SlamNode() {

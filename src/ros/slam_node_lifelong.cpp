@@ -51,8 +51,14 @@ void SlamNode::on_initial_pose(const geometry_msgs::PoseWithCovarianceStampedCon
 
 bool SlamNode::set_mode(MapMode mode, std_srvs::Trigger::Response& res) {
   const std::lock_guard<std::mutex> lock(driver_mutex_);
+  if (mode == MapMode::kLocalization) {
+    const Pipeline* pipeline = driver_->pipeline();
+    ROS_INFO("slam_node: before localisation mode: %s",
+             keeper_.enter_read_only(pipeline ? &pipeline->map() : nullptr).c_str());
+  } else {
+    keeper_.set_read_only(false);
+  }
   driver_->set_mode(mode);
-  keeper_.set_read_only(mode == MapMode::kLocalization);
   {
     const std::lock_guard<std::mutex> estimate(estimate_mutex_);
     mode_ = mode;

@@ -17,7 +17,7 @@
 //  4. Acceptance. The best hypothesis (most matches, then lowest summed score) is accepted only
 //     if it explains at least `min_matches` query landmarks and `min_match_share` of them, and
 //     no distinct hypothesis (one that moves some query landmark more than `distinct_distance`
-//     away) explains `ambiguity_margin` fewer or more: a symmetric layout is refused.
+//     away) explains more than (best - `ambiguity_margin`) of them: a symmetric layout is refused.
 //  5. Covariance. The information of the matches, sum J_i^T C_i^-1 J_i, with C_i the two
 //     positions' covariances and J_i the derivative of the moved query position with respect
 //     to the pose error (the EKF's right-invariant error, ekf_models.hpp), inverted. The pose is
@@ -73,7 +73,7 @@ struct RelocalizationConfig {
     v("distinct_distance", distinct_distance, positive());
     v("max_position_std", max_position_std, positive());
     v("max_heading_std", max_heading_std, positive());
-    v("window_s", window_s, positive());
+    v("window_s", window_s, positive() && at_most(1e6));  // nanoseconds fit an int64
     v("lost_after_frames", lost_after_frames, at_least(1));
   }
 };

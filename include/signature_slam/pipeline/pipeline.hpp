@@ -32,7 +32,8 @@ struct PipelineOptions {
   // organised cloud are not mapped (0: no check; unorganised clouds are never checked).
   int border_margin = 8;  // px
   // The map stores no position uncertainty: a landmark of an earlier session enters the filter at
-  // its stored mean with this std on each axis, and its first match relocalises the robot.
+  // its stored mean with this std on each axis (with start "origin" its first match relocalises
+  // the robot).
   double map_landmark_std = 0.05;   // m, > 0
   bool use_odometry = true;         // switch, false: constant-pose motion model (no odometry)
   double no_odometry_trans = 0.05;  // m, translation noise std per frame without odometry
@@ -137,6 +138,9 @@ class Pipeline {
   Pipeline(const Validated<PipelineConfig>& config, const Eigen::Isometry3d& T_base_camera,
            MapStore map = MapStore());
   Pipeline(const Pipeline&) = delete;  // the decision layer refers to map_
+  /// Throws std::invalid_argument when the landmarks of `map` have colour bins other than the
+  /// features' (a map of another version of the colour signature); an empty map passes.
+  static void check_map(const MapStore& map);
   Pipeline& operator=(const Pipeline&) = delete;
 
   /// One frame: `cloud` in the camera frame, `T_odom_base` the odometry pose at its stamp.
@@ -152,7 +156,6 @@ class Pipeline {
   void set_mode(MapMode mode) { mode_ = mode; }
   MapMode mode() const { return mode_; }
   TrackingState state() const { return state_; }
-  bool localized() const { return state_ == TrackingState::kTracking; }
 
   /// The robot's pose now (at the last frame's odometry) and its covariance (x, y, z, rx, ry,
   /// rz with rotations about the map axes, the layout of geometry_msgs/PoseWithCovariance; the

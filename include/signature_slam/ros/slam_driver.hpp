@@ -34,7 +34,8 @@ struct TrackingEvent {
 
 class SlamDriver {
  public:
-  /// A plain config is checked here, once (ConfigError naming the key).
+  /// A plain config is checked here, once (ConfigError naming the key); a map of another colour
+  /// signature is refused here too (Pipeline::check_map), before any frame.
   SlamDriver(const Validated<PipelineConfig>& config, FrameNames names,
              MapStore initial_map = MapStore(), MapMode mode = MapMode::kMapping);
 
@@ -50,7 +51,6 @@ class SlamDriver {
 
   /// Mapping or localisation only (Pipeline::set_mode), now or from the first frame on.
   void set_mode(MapMode mode);
-  MapMode mode() const { return mode_; }
   /// The pose of the robot now and its covariance in map axes (Pipeline::set_pose); before the
   /// first frame it is the start pose. Throws std::invalid_argument for a bad pose or covariance.
   void set_pose(const Eigen::Isometry3d& T_map_base, const Eigen::Matrix<double, 6, 6>& covariance);
@@ -63,7 +63,6 @@ class SlamDriver {
   /// T_odom_base of each processed frame (identity without odometry): dead reckoning.
   const Trajectory& odometry() const { return odometry_; }
   const RunStatistics& statistics() const { return statistics_; }
-  const FrameNames& names() const { return names_; }
   std::size_t skipped() const { return skipped_; }
 
  private:

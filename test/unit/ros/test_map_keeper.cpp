@@ -134,5 +134,28 @@ TEST_F(MapKeeperTest, InLocalisationModeTheFileIsNeverWritten) {
   EXPECT_EQ(landmarks_in(file), 5u);
 }
 
+// ~set_mode_localization during a run: what mapping added so far is saved first (by the exit
+// save's rules), then nothing more is written.
+TEST_F(MapKeeperTest, EnteringLocalisationModeSavesTheMappedLandmarksFirst) {
+  const std::string file = path("map.db");
+  map_of(3).save(file);
+  MapKeeper keeper(file, 1.0, false);
+  const MapStore mapped = map_of(6);
+  EXPECT_NE(keeper.enter_read_only(&mapped).find("6 landmarks saved"), std::string::npos);
+  EXPECT_EQ(landmarks_in(file), 6u);
+  const MapStore later = map_of(8);
+  EXPECT_FALSE(keeper.autosave(later, Clock::now() + seconds(10)));
+  EXPECT_NE(keeper.save_at_exit(&later).find("localisation"), std::string::npos);
+  EXPECT_EQ(landmarks_in(file), 6u);
+  EXPECT_NE(keeper.enter_read_only(&later).find("already"), std::string::npos);
+  EXPECT_EQ(landmarks_in(file), 6u);
+
+  // After ~reset the earlier session's file is kept, as by the exit save.
+  MapKeeper reset(file, 1.0, false);
+  reset.on_reset();
+  EXPECT_NE(reset.enter_read_only(&later).find("kept as it was"), std::string::npos);
+  EXPECT_EQ(landmarks_in(file), 6u);
+}
+
 }  // namespace
 }  // namespace signature_slam::ros_glue
