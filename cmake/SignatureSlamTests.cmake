@@ -36,6 +36,9 @@ function(signature_slam_unit_test path)
     target_link_libraries(${name} gtest_main)
   endif()
   signature_slam_strict(${name})
+  # The work a test checks runs in the libraries (built -O3); the test's own code compiles in
+  # about half the time at -O1, which is most of a clean build's test half.
+  target_compile_options(${name} PRIVATE -O1)
   target_link_libraries(${name} signature_slam_core signature_slam_private signature_slam_test_common
                         ${ARGN})
 endfunction()
