@@ -56,7 +56,7 @@ class ImagesTest(unittest.TestCase):
         rospy.sleep(1.5)
         status, values = self.latest_status()
         self.assertEqual(int(values["frames processed"]), len(self.poses))
-        self.assertEqual(values["state"], "mapping")
+        self.assertEqual(values["state"], "mapping, tracking")
         self.assertIn("median ms total", values)
         self.assertGreater(int(values["landmarks"]), 0)
         self.assertIn(DEPTH_TOPIC, values["input"])

@@ -118,17 +118,40 @@ TEST(Config, EachRuleKindRefusesABadValue) {
             "example/upper: expected > example/lower (1), got 0.5");
 }
 
-// Doubles are finite whatever their rule; ints and strings have no such default.
+std::string error_of(const ExampleConfig& cfg) {
+  try {
+    (void)Validated<ExampleConfig>(cfg);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Doubles are finite whatever their rule; ints and strings have no such default. A YAML file
+// cannot even carry one (its reader refuses .inf and .nan); a struct filled in code can.
 TEST(Config, DoublesMustBeFinite) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ExampleConfig cfg;
+  cfg.leaf = inf;
+  EXPECT_EQ(error_of(cfg), "example/leaf: expected a finite number > 0, got inf");
+  cfg = ExampleConfig{};
+  cfg.lower = nan;
+  EXPECT_EQ(error_of(cfg), "example/lower: expected a finite number, got nan");
+  cfg = ExampleConfig{};
+  cfg.lower = -inf;
+  EXPECT_EQ(error_of(cfg), "example/lower: expected a finite number, got -inf");
+  cfg = ExampleConfig{};
+  cfg.offset.y() = inf;
+  EXPECT_EQ(error_of(cfg), "example/offset: expected finite numbers, got [0, inf, 0]");
+  cfg = ExampleConfig{};
+  cfg.points = {0.0, nan};
+  EXPECT_EQ(error_of(cfg), "example/points: expected finite numbers, x y pairs, got [0, nan]");
+
   EXPECT_EQ(error_of("example: {leaf: .inf}"),
-            "example/leaf: expected a finite number > 0, got inf");
-  EXPECT_EQ(error_of("example: {lower: .nan}"), "example/lower: expected a finite number, got nan");
-  EXPECT_EQ(error_of("example: {lower: -.inf}"),
-            "example/lower: expected a finite number, got -inf");
-  EXPECT_EQ(error_of("example: {offset: [0, .inf, 0]}"),
-            "example/offset: expected finite numbers, got [0, inf, 0]");
+            "example/leaf: '.inf' is not a finite number in test.yaml");
   EXPECT_EQ(error_of("example: {points: [0, .nan]}"),
-            "example/points: expected finite numbers, x y pairs, got [0, nan]");
+            "example/points: '.nan' is not a finite number in test.yaml");
 }
 
 TEST(Config, ValuesPrintInTheFewestDigitsThatReadBack) {

@@ -332,7 +332,7 @@ TEST(Decision, ConfigIsValidatedAndNamesTheField) {
   EXPECT_NE(error("decision: {covariance_floor: .nan}").find("decision/covariance_floor"),
             std::string::npos);
   EXPECT_EQ(error("decision: {max_gaussian_kl: .inf}"),
-            "decision/max_gaussian_kl: expected a finite number > 0, got inf");
+            "decision/max_gaussian_kl: '.inf' is not a finite number in yaml");
   EXPECT_EQ(error("decision: {search_radius: 0.5, use_exponential_h2: false}"), "");
   DecisionConfig bad;
   bad.max_gaussian_w2 = -1.0;

@@ -45,6 +45,9 @@ PipelineConfig config() {
   c.pipeline.min_landmark_points = 10;
   c.relocalization.max_position_std = 0.08;
   c.relocalization.max_heading_std = 0.035;
+  // At 160x120 the segmentation stage leaves too few landmarks for a precise search: with it the
+  // second session is found 0.22 m off, outside its own 3-sigma (BENCHMARKS.md, "Lifelong use").
+  c.segmentation.enabled = false;
   return c;
 }
 
