@@ -25,42 +25,91 @@ Cell3 voxel_of(const float* p, float inv) {
   return {floor_to_int(p[0] * inv), floor_to_int(p[1] * inv), floor_to_int(p[2] * inv)};
 }
 
-// An open-addressing table from voxels to rows (linear probing, at most half full).
-class VoxelTable {
- public:
-  explicit VoxelTable(const std::vector<Cell3>& voxels) : voxels_(voxels) {
-    std::size_t size = 16;
-    while (size < 2 * voxels.size()) size *= 2;
-    mask_ = size - 1;
-    slots_.assign(size, kNone);
-    for (std::size_t r = 0; r < voxels.size(); ++r) {
-      std::size_t s = hash(voxels[r]) & mask_;
-      while (slots_[s] != kNone) s = (s + 1) & mask_;
-      slots_[s] = static_cast<std::int32_t>(r);
+// Component-wise (std::array's == goes through memcmp).
+bool same(const Cell3& a, const Cell3& b) {
+  return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+}
+
+// Lexicographic order of voxels by (z, y, x), which a translation keeps.
+bool before(const Cell3& a, const Cell3& b) {
+  if (a[2] != b[2]) return a[2] < b[2];
+  if (a[1] != b[1]) return a[1] < b[1];
+  return a[0] < b[0];
+}
+
+// The row of each row's voxel's 26 neighbours and its own, by direction (kNone: no row there;
+// several rows in one voxel: the first). Rows sorted by voxel, then each direction is one merge
+// of the shifted voxels, in the same order, with the unshifted ones.
+std::vector<std::int32_t> rows_around(const std::vector<Cell3>& voxel,
+                                      const std::vector<std::uint32_t>& count) {
+  const std::size_t rows = voxel.size();
+  std::vector<std::uint32_t> order(rows);
+  std::iota(order.begin(), order.end(), 0u);
+  const auto less = [&](std::uint32_t a, std::uint32_t b) {
+    return before(voxel[a], voxel[b]) || (same(voxel[a], voxel[b]) && a < b);
+  };
+  if (!std::is_sorted(order.begin(), order.end(), less))
+    std::sort(order.begin(), order.end(), less);
+  std::array<Cell3, kDirections> step{};
+  for (int dir = 0; dir < kDirections; ++dir)
+    step[dir] = {dir % 3 - 1, (dir / 3) % 3 - 1, dir / 9 - 1};
+  // Per direction: the position in `order` of the first voxel not before the shifted one.
+  std::array<std::size_t, kDirections> j{};
+  std::vector<std::int32_t> around(rows * kDirections, kNone);
+  for (const std::uint32_t r : order) {
+    if (count[r] == 0) continue;
+    for (int dir = 0; dir < kDirections; ++dir) {
+      const Cell3 target = {voxel[r][0] + step[dir][0], voxel[r][1] + step[dir][1],
+                            voxel[r][2] + step[dir][2]};
+      std::size_t& k = j[dir];
+      while (k < rows && before(voxel[order[k]], target)) ++k;
+      if (k < rows && same(voxel[order[k]], target)) {
+        around[r * kDirections + static_cast<std::size_t>(dir)] =
+            static_cast<std::int32_t>(order[k]);
+      }
     }
   }
-  std::int32_t find(const Cell3& v) const {
-    for (std::size_t s = hash(v) & mask_;; s = (s + 1) & mask_) {
-      const std::int32_t r = slots_[s];
-      if (r == kNone || voxels_[static_cast<std::size_t>(r)] == v) return r;
-    }
+  return around;
+}
+
+// Two voxels side by side at `step` (-1, 0, 1) along an axis, split into l_r and l_q cells per
+// edge: the range of the second's cells whose closed boxes meet the first's cell `o` along that
+// axis. Boxes sit on a common grid of `units` = lcm(1 .. subdivision) per voxel edge; the range
+// depends on nothing else, so it is tabulated once and the neighbour loop needs no division.
+class Overlaps {
+ public:
+  struct Span {
+    std::int32_t lo = 0, hi = -1;
+  };
+
+  explicit Overlaps(int subdivision) : n_(subdivision) {
+    std::int32_t units = 1;
+    for (std::int32_t l = 2; l <= n_; ++l) units = std::lcm(units, l);
+    spans_.resize(static_cast<std::size_t>(n_ * n_ * n_ * 3));
+    for (std::int32_t lr = 1; lr <= n_; ++lr)
+      for (std::int32_t lq = 1; lq <= n_; ++lq)
+        for (std::int32_t o = 0; o < lr; ++o)
+          for (std::int32_t step = -1; step <= 1; ++step) {
+            const std::int32_t edge = units / lr, unit = units / lq;
+            const std::int32_t a = edge * o - units * step;  // the cell's low side, from q's
+            Span& span = spans_[index(lr, lq, o, step)];
+            span.lo = std::max(0, (a + unit - 1) / unit - 1);
+            span.hi = std::min(lq - 1, (a + edge) / unit);
+          }
+  }
+
+  const Span& at(std::int32_t lr, std::int32_t lq, std::int32_t o, std::int32_t step) const {
+    return spans_[index(lr, lq, o, step)];
   }
 
  private:
-  static std::size_t hash(const Cell3& c) {
-    const auto h = static_cast<std::uint64_t>(c[0]) * 0x9E3779B97F4A7C15ull ^
-                   static_cast<std::uint64_t>(c[1]) * 0xC2B2AE3D27D4EB4Full ^
-                   static_cast<std::uint64_t>(c[2]) * 0x165667B19E3779F9ull;
-    return static_cast<std::size_t>(h ^ (h >> 29));
+  std::size_t index(std::int32_t lr, std::int32_t lq, std::int32_t o, std::int32_t step) const {
+    return static_cast<std::size_t>(((((lr - 1) * n_ + (lq - 1)) * n_ + o) * 3) + step + 1);
   }
-  const std::vector<Cell3>& voxels_;
-  std::size_t mask_ = 0;
-  std::vector<std::int32_t> slots_;
-};
 
-int direction(std::int64_t dx, std::int64_t dy, std::int64_t dz) {
-  return static_cast<int>((dx + 1) + 3 * (dy + 1) + 9 * (dz + 1));
-}
+  std::int32_t n_;
+  std::vector<Span> spans_;
+};
 
 }  // namespace
 
@@ -102,17 +151,7 @@ Cells build_cells(const RawCloud& cloud, const RowPoints& points, std::size_t ro
     const float* p = &cloud.xyz[3 * static_cast<std::size_t>(points.raw[0])];
     cells.reference = Eigen::Vector3d(p[0], p[1], p[2]);
   }
-  // The rows around each row, by direction.
-  const VoxelTable table(voxel);
-  std::vector<std::int32_t> around(rows * kDirections, kNone);
-  for (std::size_t r = 0; r < rows; ++r) {
-    if (count[r] == 0) continue;
-    for (std::int64_t dz = -1; dz <= 1; ++dz)
-      for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dx = -1; dx <= 1; ++dx)
-          around[r * kDirections + static_cast<std::size_t>(direction(dx, dy, dz))] =
-              table.find({voxel[r][0] + dx, voxel[r][1] + dy, voxel[r][2] + dz});
-  }
+  const std::vector<std::int32_t> around = rows_around(voxel, count);
   // Each voxel's level: the most cells per edge, up to `subdivision`, for which a plane through a
   // window of 3 x 3 x 3 cells (width 3 leaf / level) keeps its tilt error below max_tilt. The
   // window holds (3 / level)^2 of a whole voxel's points; the densest voxel around stands for a
@@ -136,11 +175,13 @@ Cells build_cells(const RawCloud& cloud, const RowPoints& points, std::size_t ro
     }
     cells.fine_rows += level[r] > 1 ? 1 : 0;
   }
-  // Pass 2: cells, numbered in the order of their first raw points; slot[r][sub] with
-  // sub = x + level (y + level z) inside the voxel.
-  const auto max_level = static_cast<std::size_t>(subdivision);
-  const std::size_t slots = max_level * max_level * max_level;
-  std::vector<std::int32_t> slot(rows * slots, kNone);
+  // Pass 2: cells, numbered in the order of their first raw points; row r's slots start at
+  // first[r], sub = x + level (y + level z) inside the voxel.
+  std::vector<std::size_t> first(rows + 1, 0);
+  for (std::size_t r = 0; r < rows; ++r) {
+    first[r + 1] = first[r] + static_cast<std::size_t>(level[r] * level[r] * level[r]);
+  }
+  std::vector<std::int32_t> slot(first[rows], kNone);
   const auto sub_of = [&](const float* p, std::size_t r) {
     const std::int64_t l = level[r];
     const float inv = inv_leaf * static_cast<float>(l);
@@ -155,7 +196,7 @@ Cells build_cells(const RawCloud& cloud, const RowPoints& points, std::size_t ro
   for (std::size_t k = 0; k < m; ++k) {
     const std::uint32_t r = points.row[k];
     const float* p = &cloud.xyz[3 * static_cast<std::size_t>(points.raw[k])];
-    std::int32_t& c = slot[r * slots + (level[r] > 1 ? sub_of(p, r) : 0)];
+    std::int32_t& c = slot[first[r] + (level[r] > 1 ? sub_of(p, r) : 0)];
     if (c == kNone) {
       c = static_cast<std::int32_t>(cells.row.size());
       cells.row.push_back(r);
@@ -166,53 +207,41 @@ Cells build_cells(const RawCloud& cloud, const RowPoints& points, std::size_t ro
         p[0] - cells.reference[0], p[1] - cells.reference[1], p[2] - cells.reference[2]);
     cells.of_point[k] = static_cast<std::uint32_t>(c);
   }
-  // Boxes on a common grid of `units` per voxel edge (a multiple of every level), closed, so that
-  // two cells touch when their boxes intersect.
-  std::int64_t units = 1;
-  for (std::int64_t l = 2; l <= subdivision; ++l) units = std::lcm(units, l);
-  std::vector<std::array<std::int64_t, 3>> low(cells.count());
+  // Each cell's position inside its voxel, per axis 0 .. level - 1.
+  std::vector<std::array<std::int32_t, 3>> offset(cells.count());
   for (std::size_t r = 0; r < rows; ++r) {
-    const std::int64_t l = level[r];
-    const std::int64_t unit = units / l;
-    for (std::size_t sub = 0; sub < static_cast<std::size_t>(l * l * l); ++sub) {
-      const std::int32_t c = slot[r * slots + sub];
-      if (c == kNone) continue;
-      const auto u = static_cast<std::int64_t>(sub);
-      const std::array<std::int64_t, 3> o = {u % l, (u / l) % l, u / (l * l)};
-      for (int d = 0; d < 3; ++d)
-        low[static_cast<std::size_t>(c)][d] = units * voxel[r][d] + unit * o[d];
+    const auto l = static_cast<std::int32_t>(level[r]);
+    for (std::int32_t sub = 0; sub < l * l * l; ++sub) {
+      const std::int32_t c = slot[first[r] + static_cast<std::size_t>(sub)];
+      if (c != kNone) offset[static_cast<std::size_t>(c)] = {sub % l, (sub / l) % l, sub / (l * l)};
     }
   }
+  const Overlaps overlaps(subdivision);
   cells.begin.assign(cells.count() + 1, 0);
   for (std::size_t c = 0; c < cells.count(); ++c) {
     cells.begin[c] = static_cast<std::uint32_t>(cells.index.size());
     const std::uint32_t r = cells.row[c];
-    const std::int64_t edge = units / level[r];
-    const auto& a = low[c];
+    const auto lr = static_cast<std::int32_t>(level[r]);
+    const auto& o = offset[c];
     for (int dir = 0; dir < kDirections; ++dir) {
-      const std::array<std::int64_t, 3> step = {dir % 3 - 1, (dir / 3) % 3 - 1, dir / 9 - 1};
+      const std::array<std::int32_t, 3> step = {dir % 3 - 1, (dir / 3) % 3 - 1, dir / 9 - 1};
       // Only the voxels whose side the cell's box reaches.
       bool reaches = true;
       for (int d = 0; d < 3; ++d) {
-        if (step[d] == 1) reaches = reaches && a[d] + edge == units * (voxel[r][d] + 1);
-        if (step[d] == -1) reaches = reaches && a[d] == units * voxel[r][d];
+        if (step[d] == 1) reaches = reaches && o[d] == lr - 1;
+        if (step[d] == -1) reaches = reaches && o[d] == 0;
       }
       const std::int32_t q = around[r * kDirections + static_cast<std::size_t>(dir)];
       if (!reaches || q == kNone) continue;
       const auto qr = static_cast<std::size_t>(q);
-      const std::int64_t l = level[qr];
-      const std::int64_t unit = units / l;
-      // The cells of voxel q whose closed boxes meet [a, a + edge] on every axis.
-      std::array<std::int64_t, 3> lo{}, hi{};
-      for (int d = 0; d < 3; ++d) {
-        const std::int64_t base = units * voxel[qr][d];
-        lo[d] = std::max<std::int64_t>(0, (a[d] - base + unit - 1) / unit - 1);
-        hi[d] = std::min<std::int64_t>(l - 1, (a[d] + edge - base) / unit);
-      }
-      for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
-        for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
-          for (std::int64_t x = lo[0]; x <= hi[0]; ++x) {
-            const std::int32_t b = slot[qr * slots + static_cast<std::size_t>(x + l * (y + l * z))];
+      const auto l = static_cast<std::int32_t>(level[qr]);
+      // The cells of voxel q whose closed boxes meet the cell's on every axis.
+      std::array<Overlaps::Span, 3> span{};
+      for (int d = 0; d < 3; ++d) span[d] = overlaps.at(lr, l, o[d], step[d]);
+      for (std::int32_t z = span[2].lo; z <= span[2].hi; ++z)
+        for (std::int32_t y = span[1].lo; y <= span[1].hi; ++y)
+          for (std::int32_t x = span[0].lo; x <= span[0].hi; ++x) {
+            const std::int32_t b = slot[first[qr] + static_cast<std::size_t>(x + l * (y + l * z))];
             if (b != kNone && static_cast<std::size_t>(b) != c)
               cells.index.push_back(static_cast<std::uint32_t>(b));
           }

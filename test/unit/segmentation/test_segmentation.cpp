@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "common/test_data.hpp"
+#include "segmentation/cells.hpp"
 #include "signature_slam/eval/scene_evaluation.hpp"
 #include "signature_slam/features/features.hpp"
 #include "signature_slam/io/pcd_io.hpp"
@@ -212,6 +213,72 @@ TEST(Segmentation, VoxelsAreSplitOnlyWhereTheNoiseAllows) {
   ASSERT_GT(distant.features.obs.size(), 0u);
   EXPECT_EQ(distant.stats.fine_voxels, 0u);
   EXPECT_EQ(distant.stats.cells, distant.features.obs.size());
+}
+
+// The cell graph (cells.hpp) against its definition, pair by pair: two cells are neighbours when
+// their closed boxes meet. A cell at position f (0 .. l - 1 per axis) of a voxel v split into l
+// cells per edge spans [v + f / l, v + (f + 1) / l] leaves; on a grid of 12 units per leaf (the
+// lcm of 1 .. 4) the ends are integers, so the check is exact. A long box reaching from 1 m to the
+// wall 3 m away is split near and whole far, with cells of different sizes side by side.
+TEST(Segmentation, CellNeighboursAreTheCellsWhoseBoxesMeet) {
+  const RawCloud cloud = render({box(1, {2.0, 0.0, 0.1}, {1.0, 0.1, 0.1}, kRed)});
+  const FeaturesConfig fc;
+  const FeatureResult features = FeatureExtractor(fc).extract(cloud, Eigen::Isometry3d::Identity());
+  segmentation::RowPoints points;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (features.point_of_raw[i] < 0) continue;
+    points.raw.push_back(static_cast<std::uint32_t>(i));
+    points.row.push_back(static_cast<std::uint32_t>(features.point_of_raw[i]));
+  }
+  const SegmentationConfig config;
+  ASSERT_EQ(config.subdivision, 4);
+  const double max_tilt = config.concavity_tolerance * M_PI / 180.0 / (3.0 * std::sqrt(2.0));
+  const segmentation::Cells cells =
+      segmentation::build_cells(cloud, points, features.obs.size(), fc.leaf, config.subdivision,
+                                config.depth_noise, max_tilt);
+  constexpr std::int64_t kUnits = 12;
+  const float inv_leaf = 1.0f / static_cast<float>(fc.leaf);
+  const std::size_t n = cells.count();
+  std::vector<std::array<std::int64_t, 3>> low(n);
+  std::vector<std::int64_t> edge(n, 0);
+  std::set<std::int64_t> levels;
+  for (std::size_t k = 0; k < points.raw.size(); ++k) {
+    const std::uint32_t c = cells.of_point[k];
+    const auto l = static_cast<std::int64_t>(std::lround(fc.leaf / cells.size[c]));
+    const float* p = &cloud.xyz[3 * static_cast<std::size_t>(points.raw[k])];
+    std::array<std::int64_t, 3> a{};
+    for (int d = 0; d < 3; ++d) {
+      const auto v = static_cast<std::int64_t>(std::floor(p[d] * inv_leaf));
+      const auto f =
+          static_cast<std::int64_t>(std::floor(p[d] * (inv_leaf * static_cast<float>(l))));
+      a[d] = kUnits * v + kUnits / l * std::clamp<std::int64_t>(f - l * v, 0, l - 1);
+    }
+    if (edge[c] == 0) {
+      low[c] = a;
+      edge[c] = kUnits / l;
+      levels.insert(l);
+    }
+    ASSERT_EQ(low[c], a) << "cell " << c << ": its points lie in one box";
+  }
+  ASSERT_TRUE(levels.count(1) == 1 && levels.size() >= 2)
+      << "the scene mixes split and whole voxels";
+  std::size_t across_levels = 0;
+  for (std::size_t a = 0; a < n; ++a) {
+    std::set<std::uint32_t> expected;
+    for (std::size_t b = 0; b < n; ++b) {
+      bool meet = b != a;
+      for (int d = 0; d < 3 && meet; ++d) {
+        meet = low[a][d] <= low[b][d] + edge[b] && low[b][d] <= low[a][d] + edge[a];
+      }
+      if (meet) expected.insert(static_cast<std::uint32_t>(b));
+      if (meet && edge[a] != edge[b]) ++across_levels;
+    }
+    const std::set<std::uint32_t> found(cells.index.begin() + cells.begin[a],
+                                        cells.index.begin() + cells.begin[a + 1]);
+    ASSERT_EQ(found, expected) << "cell " << a;
+    ASSERT_EQ(found.size(), cells.begin[a + 1] - cells.begin[a]) << "cell " << a << ": no repeats";
+  }
+  EXPECT_GT(across_levels, 0u);
 }
 
 TEST(Segmentation, SegmentsAreNumberedFromZeroInRowOrder) {
