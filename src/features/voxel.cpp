@@ -142,7 +142,7 @@ std::array<float, 2> depth_bounds(double min_depth, double max_depth) {
 // Stages 1-2 over the raw points [part.begin, part.end): of_raw gets each kept point's voxel
 // within the part's table. A run of consecutive points in one voxel is summed (in raw-index
 // order) before it is added to the voxel. In an organised cloud a point whose voxel is not its
-// left neighbour's is looked up first in the voxel of the pixel above it.
+// left neighbour's is looked up first in the voxel of the pixel above it (of_raw one row up).
 void scan(const RawCloud& cloud, const std::array<float, 2>& depth, float inv_leaf, Part& part,
           std::int32_t* of_raw) {
   const float* xyz = cloud.xyz.data();
@@ -150,9 +150,9 @@ void scan(const RawCloud& cloud, const std::array<float, 2>& depth, float inv_le
   std::size_t out_of_range = 0, in_range = 0;
   std::int32_t id = -1;
   Ijk last{};
+  // In an organised cloud the pixel above is looked up once this part has scanned a row.
   const std::size_t width = cloud.height > 1 ? cloud.width : 0;
-  std::vector<Slot> above(width);  // per image column: the voxel of the last point seen there
-  std::size_t column = width > 0 ? part.begin % width : 0;
+  const std::size_t above_from = width > 0 ? part.begin + width : part.end;
   std::uint32_t count = 0, r = 0, g = 0, b = 0;
   double sx = 0.0, sy = 0.0, sz = 0.0;
   const auto flush = [&] {
@@ -168,8 +168,7 @@ void scan(const RawCloud& cloud, const std::array<float, 2>& depth, float inv_le
     count = r = g = b = 0;
     sx = sy = sz = 0.0;
   };
-  for (std::size_t i = part.begin; i < part.end;
-       ++i, column = column + 1 == width ? 0 : column + 1) {
+  for (std::size_t i = part.begin; i < part.end; ++i) {
     const float x = xyz[3 * i], y = xyz[3 * i + 1], z = xyz[3 * i + 2];
     const float ix = x * inv_leaf, iy = y * inv_leaf, iz = z * inv_leaf;
     // NaN fails every comparison; an infinite x or y fails the index range.
@@ -185,11 +184,12 @@ void scan(const RawCloud& cloud, const std::array<float, 2>& depth, float inv_le
     const Ijk ijk = {floor_index(ix), floor_index(iy), floor_index(iz)};
     if (id < 0 || !same(ijk, last)) {
       flush();
-      const bool up = width > 0 && above[column].id >= 0 && same(above[column].ijk, ijk);
-      id = up ? above[column].id : part.table.find_or_add(ijk);
+      const std::int32_t up = i >= above_from ? of_raw[i - width] : -1;
+      id = up >= 0 && same(part.table.voxels[static_cast<std::size_t>(up)].ijk, ijk)
+               ? up
+               : part.table.find_or_add(ijk);
       last = ijk;
     }
-    if (width > 0) above[column] = {ijk, id};
     ++count;
     sx += static_cast<double>(x);
     sy += static_cast<double>(y);
@@ -275,8 +275,9 @@ VoxelGrid voxel_downsample(const RawCloud& cloud, double min_depth, double max_d
   std::vector<std::uint64_t> keys;
   const std::vector<std::uint32_t> order = pcl_order(parts, first, keys, leaf);
   // The entries of one voxel are adjacent in `order`, in part order, and summed in that order.
-  std::vector<std::vector<std::int32_t>> rank(kParts);  // per part: output voxel of each voxel
-  for (std::size_t q = 0; q < kParts; ++q) rank[q].resize(parts[q].table.voxels.size());
+  // Per part: a leading -1 (a point in no voxel), then the output voxel of each of its voxels.
+  std::vector<std::vector<std::int32_t>> rank(kParts);
+  for (std::size_t q = 0; q < kParts; ++q) rank[q].assign(parts[q].table.voxels.size() + 1, -1);
   std::vector<Voxel> merged;
   merged.reserve(order.size());
   for (std::size_t s = 0; s < order.size(); ++s) {
@@ -291,7 +292,7 @@ VoxelGrid voxel_downsample(const RawCloud& cloud, double min_depth, double max_d
       into.sum[d] += v.sum[d];
       into.rgb[d] += v.rgb[d];
     }
-    rank[q][e - first[q]] = static_cast<std::int32_t>(merged.size() - 1);
+    rank[q][e - first[q] + 1] = static_cast<std::int32_t>(merged.size() - 1);
   }
   const bool colour = cloud.has_colour();
   grid.points.resize(static_cast<Eigen::Index>(merged.size()), 3);
@@ -308,10 +309,9 @@ VoxelGrid voxel_downsample(const RawCloud& cloud, double min_depth, double max_d
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (cloud.size() > 20000)
   for (std::ptrdiff_t q = 0; q < count; ++q) {
     const auto u = static_cast<std::size_t>(q);
-    for (std::size_t i = parts[u].begin; i < parts[u].end; ++i) {
-      std::int32_t& v = grid.of_raw[i];
-      if (v >= 0) v = rank[u][static_cast<std::size_t>(v)];
-    }
+    const std::int32_t* to = rank[u].data() + 1;  // to[-1] = -1: not in a voxel
+    std::int32_t* of = grid.of_raw.data();
+    for (std::size_t i = parts[u].begin; i < parts[u].end; ++i) of[i] = to[of[i]];
   }
   return grid;
 }
