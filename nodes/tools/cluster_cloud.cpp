@@ -12,6 +12,7 @@
 #include "signature_slam/eval/scene_evaluation.hpp"
 #include "signature_slam/io/pcd_io.hpp"
 #include "signature_slam/pipeline/pipeline.hpp"
+#include "signature_slam/pipeline/run_statistics.hpp"
 
 namespace {
 
@@ -31,12 +32,68 @@ const char* const kDescription =
     "  neighbours of the point's own labelled object (a cloud without colour has none to count).\n"
     "  --lccp (with --evaluate) also runs PCL's supervoxels + LCCP (lccp_reference.hpp) on the\n"
     "  finite points and scores its segments the same way, timed in the same run.\n"
+    "  --repeat N runs ours and LCCP N times each on the scene (a fresh sampler, the same seed\n"
+    "  every time) and gives the median times under `ms` (a running pipeline's per-frame cost)\n"
+    "  and the first run's under `ms_first` (it also pays thread start-up and first-touch\n"
+    "  memory). The outputs are the first run's.\n"
     "  --out writes the output points coloured by cluster. The last line is one JSON object.";
 
 struct Options {
   std::string pcd, config, out;
   bool evaluate = false, colour_within_objects = false, lccp = false;
+  int repeat = 1;  // runs of ours and of LCCP; times are their medians
 };
+
+// One run of ours on the scene: features, segmentation, one sampler step, and their times (ms).
+struct Clustering {
+  FeatureResult features;
+  std::vector<std::int64_t> objects;  // per row, its labelled object (with --evaluate)
+  SegmentationStats segmentation;
+  FrameResult clustering;
+  double sampling_ms = 0.0;
+
+  double total_ms() const { return features.ms.total + segmentation.ms + sampling_ms; }
+};
+
+Clustering cluster(const Validated<PipelineConfig>& config, const RawCloud& cloud,
+                   const Options& o) {
+  const FeatureExtractor extractor(config.section(&PipelineConfig::features));
+  const Segmenter segmenter(config.section(&PipelineConfig::segmentation), config->features.leaf);
+  SmcSampler sampler(config.section(&PipelineConfig::sampler));
+  Rng rng(static_cast<Rng::result_type>(config->pipeline.seed));
+  Clustering out;
+  out.features = extractor.extract(cloud, Eigen::Isometry3d::Identity());
+  if (o.evaluate) out.objects = object_of_rows(cloud, out.features, mosd_object_label);
+  if (o.colour_within_objects && out.features.colour) {
+    out.features.obs.colour_counts =
+        colour_signatures_within_groups(out.features.obs, out.features.rgb, out.objects);
+  }
+  out.segmentation = segmenter.segment(cloud, out.features);
+  const Stopwatch sampling;
+  out.clustering = sampler.step(out.features.obs, rng);
+  out.sampling_ms = sampling.ms();
+  return out;
+}
+
+// Per run, the time of each stage and their total (ms); as JSON, the medians over the runs.
+struct Times {
+  std::vector<double> features, segmentation, sampling, total;
+
+  void add(const Clustering& r) {
+    features.push_back(r.features.ms.total);
+    segmentation.push_back(r.segmentation.ms);
+    sampling.push_back(r.sampling_ms);
+    total.push_back(r.total_ms());
+  }
+};
+
+cli::Json median_times(const Times& t) {
+  const auto& [features, segmentation, sampling, total] = t;
+  return {{"features", quantile(features, 0.5)},
+          {"segmentation", quantile(segmentation, 0.5)},
+          {"sampling", quantile(sampling, 0.5)},
+          {"total", quantile(total, 0.5)}};
+}
 
 bool is_object(std::int64_t object) {
   return object >= 2;
@@ -55,17 +112,22 @@ cli::Json log_posteriors(const FeatureResult& features, const FrameResult& clust
 }
 
 // PCL's supervoxels + LCCP on the finite points of `cloud`, scored like the clusters.
-cli::Json lccp_scores(const RawCloud& cloud, double leaf) {
-  const Stopwatch watch;
-  const std::vector<std::uint32_t> segments = lccp_segment(cloud);
-  const double ms = watch.ms();
+cli::Json lccp_scores(const RawCloud& cloud, double leaf, int repeat) {
+  std::vector<std::uint32_t> segments;
+  std::vector<double> ms;
+  for (int r = 0; r < repeat; ++r) {
+    const Stopwatch watch;
+    segments = lccp_segment(cloud);
+    ms.push_back(watch.ms());
+  }
   const std::vector<std::int64_t> labels(segments.begin(), segments.end());
   const SceneScores s = evaluate_point_labels(cloud, labels, leaf, mosd_object_label, is_object);
   return {{"ari", s.scores.ari},
           {"homogeneity", s.scores.homogeneity},
           {"completeness", s.scores.completeness},
           {"clusters_on_objects", s.clusters},
-          {"ms", ms}};
+          {"ms", quantile(ms, 0.5)},
+          {"ms_first", ms.front()}};
 }
 
 int run(const Options& o) {
@@ -77,25 +139,17 @@ int run(const Options& o) {
   if (o.colour_within_objects && !o.evaluate) {
     throw std::invalid_argument("--colour-within-objects needs --evaluate");
   }
-  const FeatureExtractor extractor(config.section(&PipelineConfig::features));
-  const Segmenter segmenter(config.section(&PipelineConfig::segmentation), config->features.leaf);
-  SmcSampler sampler(config.section(&PipelineConfig::sampler));
-  Rng rng(static_cast<Rng::result_type>(config->pipeline.seed));
-  FeatureResult features = extractor.extract(cloud, Eigen::Isometry3d::Identity());
-  const std::vector<std::int64_t> objects =
-      o.evaluate ? object_of_rows(cloud, features, mosd_object_label) : std::vector<std::int64_t>{};
-  if (o.colour_within_objects && features.colour) {
-    features.obs.colour_counts =
-        colour_signatures_within_groups(features.obs, features.rgb, objects);
-  }
-  const SegmentationStats segmentation = segmenter.segment(cloud, features);
-  const Stopwatch sampling;
-  const FrameResult clustering = sampler.step(features.obs, rng);
-  const double sampling_ms = sampling.ms();
+  Clustering first = cluster(config, cloud, o);
+  Times times, first_times;
+  times.add(first);
+  first_times.add(first);
+  for (int r = 1; r < o.repeat; ++r) times.add(cluster(config, cloud, o));
+  FeatureResult& features = first.features;
+  const FrameResult& clustering = first.clustering;
   cli::Json out;
   out["clusters"] = clustering.clusters.size();
   out["points"] = features.obs.size();
-  out["segments"] = segmentation.segments;
+  out["segments"] = first.segmentation.segments;
   if (o.evaluate) {
     const SceneScores s = evaluate_scene(cloud, features, clustering.clusters,
                                          config->features.leaf, mosd_object_label, is_object);
@@ -105,17 +159,15 @@ int run(const Options& o) {
     out["objects"] = s.objects;
     out["evaluated_voxels"] = s.voxels;
     out["clusters_on_objects"] = s.clusters;
-    out["log_posterior"] = log_posteriors(features, clustering, objects, config->sampler);
+    out["log_posterior"] = log_posteriors(features, clustering, first.objects, config->sampler);
   }
-  if (o.lccp) out["lccp"] = lccp_scores(cloud, config->features.leaf);
+  if (o.lccp) out["lccp"] = lccp_scores(cloud, config->features.leaf, o.repeat);
   if (!o.out.empty()) {
     features.rgb = cluster_rgb(features.obs.size(), clustering.clusters, 60);
     save_features_pcd(o.out, features);
   }
-  out["ms"] = {{"features", features.ms.total},
-               {"segmentation", segmentation.ms},
-               {"sampling", sampling_ms},
-               {"total", features.ms.total + segmentation.ms + sampling_ms}};
+  out["ms"] = median_times(times);
+  out["ms_first"] = median_times(first_times);
   cli::print_line(out);
   return 0;
 }
@@ -133,6 +185,8 @@ int main(int argc, char** argv) {
       ->needs(evaluate);
   app.add_flag("--lccp", o.lccp, "with --evaluate: PCL's supervoxels + LCCP scored the same way")
       ->needs(evaluate);
+  app.add_option("--repeat", o.repeat, "runs of ours and of LCCP; times are their medians")
+      ->check(CLI::Range(1, 1000));
   app.add_option("--out", o.out, "PCD of the output points coloured by cluster");
   return cli::run_tool(app, argc, argv, [&] { return run(o); });
 }
