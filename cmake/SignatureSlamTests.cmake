@@ -100,6 +100,10 @@ endfunction()
 foreach(tool cluster_cloud evaluate_trajectory extract_features map_tool)
   signature_slam_corpus_test(${tool})
 endforeach()
+add_test(NAME cluster_cloud_repeat
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/scripts/test_cluster_cloud_repeat.py
+                 --tool $<TARGET_FILE:cluster_cloud>
+                 --default-data ${SIGNATURE_SLAM_DEFAULT_DATA_DIR})
 
 if(SIGNATURE_SLAM_BENCHMARKS)
   find_package(benchmark REQUIRED)
