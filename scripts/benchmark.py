@@ -27,6 +27,10 @@ SEQUENCES = {
     "room_loop": {"seed": 11, "simulator": {"layout": "one_room", "laps": 3, "frames_per_lap": 100}},
     "two_rooms": {"seed": 12, "simulator": {"layout": "two_rooms", "laps": 2, "frames_per_lap": 200}},
 }
+# Objects the simulator places: boxes + cylinders + spheres per room (include/signature_slam/sim/
+# simulator.hpp's defaults, which the sequences above keep), and the rooms of each layout.
+OBJECTS_PER_ROOM = 4 + 3 + 3
+ROOMS = {"one_room": 1, "two_rooms": 2}
 QUICK = {"laps": 2, "frames_per_lap": 12, "width": 160, "height": 120}
 ALPHAS = [0.5, 1, 2, 5, 10, 20]
 
@@ -199,6 +203,8 @@ def save(fig, docs, name):
 def sequence_report(name, sim, summary, frames, ate, ate_odom, plots):
     laps = landmarks_per_lap(frames, sim["frames_per_lap"])
     a = summary.get("association", {})
+    seen = a.get("objects_seen", 0)
+    placed = OBJECTS_PER_ROOM * ROOMS[sim["layout"]]
     ms = summary["ms"]
     ratio = ate["ate"]["rmse"] / ate_odom["ate"]["rmse"] if ate_odom["ate"]["rmse"] > 0 else 0
     rows = [
@@ -211,9 +217,12 @@ def sequence_report(name, sim, summary, frames, ate, ate_odom, plots):
         ("association precision", f"{a.get('precision', 0):.3f} "
          f"({a.get('correct_matches', 0)} of {a.get('revisit_matches', 0)} revisit matches)", ">= 0.95"),
         ("revisits making a duplicate", f"{a.get('duplicates', 0):.3f} "
-         f"({a.get('duplicate_revisits', 0)} of {a.get('revisits', 0)} revisits)", ""),
+         f"({a.get('duplicate_revisits', 0)} of {a.get('revisits', 0)} revisits)", "<= 0.05"),
         ("landmarks after each lap", ", ".join(map(str, laps)), ""),
-        ("last lap / first lap", f"{laps[-1] / laps[0]:.2f}" if laps and laps[0] else "-", "<= 1.1"),
+        ("last lap / first lap", f"{laps[-1] / laps[0]:.2f}" if laps and laps[0] else "-", "<= 1.05"),
+        ("objects seen (of placed)", f"{seen} (of {placed})", ""),
+        ("landmarks / objects seen", f"{summary['landmarks'] / seen:.2f} ({summary['landmarks']} landmarks, "
+         f"{a.get('object_landmarks', 0)} made from objects)" if seen else "-", "<= 1.2"),
         ("map bytes", f"{summary['map_bytes']} ({summary['bytes_per_landmark']:.0f} per landmark)", ""),
         ("raw cloud bytes / map bytes", f"{summary['compression_ratio']:.0f}", ">= 10000"),
         ("median / p95 total ms per frame", f"{ms['total']['median']:.1f} / {ms['total']['p95']:.1f}", "median <= 33"),

@@ -173,7 +173,11 @@ class BagRun {
     if (!report) {
       skipped(why);
     } else if (!cloud.labels.empty()) {
-      if (!scorer_) scorer_.emplace();
+      if (!scorer_) {
+        scorer_.emplace(
+            AssociationScorer::kVisitGapS,
+            static_cast<std::size_t>(driver_.pipeline()->config().pipeline.min_landmark_points));
+      }
       scorer_->add(cloud, *report);
     }
   }
@@ -322,6 +326,7 @@ cli::Json summary(const ros_glue::SlamDriver& driver, std::size_t map_bytes,
                           {"revisit_matches", a.revisit_matches},
                           {"correct_matches", a.correct_matches},
                           {"objects", a.objects},
+                          {"objects_seen", a.objects_seen},
                           {"object_landmarks", a.object_landmarks}};
   }
   return out;

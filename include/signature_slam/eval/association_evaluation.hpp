@@ -9,13 +9,16 @@
 //  - precision: of the matches made during revisits to landmarks older than the visit, the
 //    share whose landmark belongs to the cluster's object;
 //  - duplicates: the share of revisits during which a cluster of the object made a new landmark
-//    instead of matching.
+//    instead of matching;
+//  - objects seen: the objects that, in at least one frame, were the majority object of
+//    `seen_rows` observation rows or more (enough for a mappable cluster), mapped or not.
 // Clusters of the structure (object 0) are not scored; landmarks of an earlier session (not made
 // in this run) are not scored either.
 #pragma once
 
 #include <cstdint>
 #include <map>
+#include <set>
 
 #include "signature_slam/common/types.hpp"
 #include "signature_slam/pipeline/pipeline.hpp"
@@ -29,6 +32,7 @@ struct AssociationScores {
   std::size_t duplicate_revisits = 0;  // revisits that made a new landmark of the object
   std::size_t object_landmarks = 0;    // landmarks made from clusters of objects
   std::size_t objects = 0;             // distinct objects that got a landmark
+  std::size_t objects_seen = 0;        // distinct objects seen in enough rows of one frame
 
   /// correct / revisit matches (1 when there was no revisit match).
   double precision() const;
@@ -38,8 +42,10 @@ struct AssociationScores {
 
 class AssociationScorer {
  public:
-  /// Throws std::invalid_argument unless visit_gap_s is finite and > 0.
-  explicit AssociationScorer(double visit_gap_s = 2.0);
+  /// Throws std::invalid_argument unless visit_gap_s is finite and > 0 and seen_rows >= 1.
+  static constexpr double kVisitGapS = 2.0;  // s, the default visit gap
+
+  explicit AssociationScorer(double visit_gap_s = kVisitGapS, std::size_t seen_rows = 1);
 
   /// Scores one processed frame. `cloud` is the frame's input (labels required: throws
   /// std::invalid_argument if it has none or `report` does not belong to it).
@@ -62,10 +68,12 @@ class AssociationScorer {
   void score(std::uint32_t object, const ClusterDecision& decision, double stamp_s);
 
   double visit_gap_s_;
+  std::size_t seen_rows_;
   std::size_t frame_ = 0;
   std::map<std::uint32_t, Visit> visits_;        // per object
   std::map<std::uint32_t, std::size_t> mapped_;  // landmarks made per object
   std::map<std::uint64_t, Origin> origins_;      // per landmark made in this run
+  std::set<std::uint32_t> seen_;                 // objects seen in at least seen_rows rows
   AssociationScores scores_;
 };
 

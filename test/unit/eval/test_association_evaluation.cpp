@@ -89,6 +89,30 @@ TEST(AssociationScorer, GapsShorterThanTheVisitGapKeepOneVisit) {
   EXPECT_EQ(scorer.scores().correct_matches, 1u);
 }
 
+// Rows take the majority object of their raw points; an object is seen once it is the majority of
+// `seen_rows` rows in one frame, whether or not it was mapped.
+TEST(AssociationScorer, CountsObjectsSeenInEnoughRows) {
+  AssociationScorer scorer(2.0, 2);
+  Frame f = frame(0.0, {{{1, 1, 2}, 1, true}, {{2, 2}, 2, true}, {{3}, 3, true}});
+  const auto row = [&](std::int32_t r, std::uint32_t label) {
+    f.cloud.xyz.insert(f.cloud.xyz.end(), {0.f, 0.f, 2.f});
+    f.cloud.labels.push_back(label);
+    f.report.features.point_of_raw.push_back(r);
+  };
+  row(3, 4);  // an unmapped row of object 4 and one of the structure
+  row(4, 0);
+  f.report.features.obs.positions = Positions::Zero(5, 3);
+  add(scorer, f);
+  // Rows of objects: 1 (row 0), 2 (row 1), 3 (row 2), 4 (row 3): none twice yet.
+  EXPECT_EQ(scorer.scores().objects_seen, 0u);
+  Frame g = frame(1.0, {{{2}, 2, false}, {{2, 2, 1}, 2, false}, {{4}, 0, true}, {{4, 0}, 0, true}});
+  add(scorer, g);  // object 2 in rows 0 and 1; object 4 in row 2 only (row 3 is a 1:1 tie, which
+                   // goes to the lower label)
+  EXPECT_EQ(scorer.scores().objects_seen, 1u);
+  add(scorer, frame(2.0, {{{4}, 0, true}, {{4, 4}, 0, true}}));
+  EXPECT_EQ(scorer.scores().objects_seen, 2u);
+}
+
 TEST(AssociationScorer, EmptyRunHasNeutralScores) {
   const AssociationScorer scorer;
   EXPECT_DOUBLE_EQ(scorer.scores().precision(), 1.0);
@@ -98,6 +122,7 @@ TEST(AssociationScorer, EmptyRunHasNeutralScores) {
 TEST(AssociationScorer, RefusesBadInput) {
   EXPECT_THROW(AssociationScorer(0.0), std::invalid_argument);
   EXPECT_THROW(AssociationScorer(std::nan("")), std::invalid_argument);
+  EXPECT_THROW(AssociationScorer(2.0, 0), std::invalid_argument);
   AssociationScorer scorer;
   Frame f = frame(0.0, {{{1}, 1, true}});
   f.cloud.labels.clear();  // no ground truth
