@@ -19,6 +19,7 @@ set(SIGNATURE_SLAM_CORE_SOURCES
   src/ekf/measurement_model.cpp
   src/ekf/pose_model.cpp
   src/ekf/slam.cpp
+  src/ekf/slam_association.cpp
   src/ekf/slam_update.cpp
   src/features/colour.cpp
   src/features/descriptors.cpp

@@ -182,12 +182,29 @@ class EkfSlam {
   Eigen::Matrix3d landmark_covariance(std::uint64_t id) const;
   const EkfCounters& counters() const { return counters_; }
 
+  /// The covariance (m^2, map frame) of the offset between measurement `m`'s position placed in
+  /// the map by the current pose and its landmark's position: the innovation covariance of the
+  /// update `m` would make (pose and landmark uncertainty with their correlation, plus the
+  /// measurement noise), rotated from the base into the map frame. A dormant landmark counts as
+  /// physically uncorrelated with the state, as at its re-entry. nullopt for an id the filter
+  /// does not know or a measurement it would refuse.
+  std::optional<Eigen::Matrix3d> association_covariance(const LandmarkMeasurement& m) const;
+  /// The same for a landmark at `position` (m, map frame) with physical covariance `covariance`
+  /// (m^2), uncorrelated with the state (a landmark of an earlier session the filter does not
+  /// know yet); `m.landmark_id` is not looked at.
+  std::optional<Eigen::Matrix3d> association_covariance(const LandmarkMeasurement& m,
+                                                        const Eigen::Vector3d& position,
+                                                        const Eigen::Matrix3d& covariance) const;
+
  private:
   struct Prepared {
     Eigen::Vector3d z;  // m, base frame
     Eigen::Matrix3d R;  // m^2, base frame
   };
   std::optional<Prepared> prepare(const LandmarkMeasurement& m) const;
+  std::optional<Eigen::Matrix3d> innovation_in_map(const LandmarkMeasurement& m,
+                                                   const Eigen::MatrixXd& P_m_pose,
+                                                   const Eigen::Matrix3d& P_mm) const;
   void check_stamp(StampNs stamp, const char* what) const;
   MeasurementOutcome update_one(const LandmarkMeasurement& m, StampNs stamp);
   void correct(const Eigen::MatrixXd& M, const Eigen::Matrix3d& S, const Eigen::MatrixXd& K,
