@@ -65,7 +65,8 @@ SignatureView view_of(const ClusterSummary& c) {
 // Steps 1-2 for cluster i: its candidates (landmark means within the radius), the lowest-score
 // pair reported for it, and the pairs that pass every enabled threshold.
 std::vector<Landmark> evaluate(const DecisionLayer& layer, const MapStore& map,
-                               const ClusterSummary& c, std::size_t i, ClusterDecision& out,
+                               const ClusterSummary& c, std::size_t i,
+                               const OffsetCovariance& offset, ClusterDecision& out,
                                std::vector<Pair>& pairs) {
   const DecisionConfig& cfg = layer.config();
   std::vector<Landmark> near = map.query_box(c.mu, cfg.search_radius);
@@ -76,7 +77,12 @@ std::vector<Landmark> evaluate(const DecisionLayer& layer, const MapStore& map,
              near.end());
   out.candidates = near.size();
   for (std::size_t k = 0; k < near.size(); ++k) {
-    const DivergenceVector d = divergences(view_of(c), near[k].view(), cfg.covariance_floor);
+    DivergenceVector d = divergences(view_of(c), near[k].view(), cfg.covariance_floor);
+    if (cfg.use_offset_covariance && offset) {
+      const Eigen::Matrix3d predictive = near[k].view().covariance + offset(i, near[k]);
+      d.gaussian_kl =
+          gaussian_kl(c.mu, c.sigma, near[k].mean.cast<double>(), predictive, cfg.covariance_floor);
+    }
     const double s = layer.score(d);
     if (k == 0 || s < out.score) out = {0, true, d, s, near[k].id, near.size()};
     if (layer.passes(d)) pairs.push_back({d, s, i, k});
@@ -86,8 +92,8 @@ std::vector<Landmark> evaluate(const DecisionLayer& layer, const MapStore& map,
 
 }  // namespace
 
-std::vector<ClusterDecision> DecisionLayer::match(
-    const std::vector<ClusterSummary>& clusters) const {
+std::vector<ClusterDecision> DecisionLayer::match(const std::vector<ClusterSummary>& clusters,
+                                                  const OffsetCovariance& offset) const {
   int colour_bins = map_.colour_bins();
   for (std::size_t i = 0; i < clusters.size(); ++i) {
     check_cluster(clusters[i], i, colour_bins);
@@ -97,7 +103,7 @@ std::vector<ClusterDecision> DecisionLayer::match(
   std::vector<std::vector<Landmark>> candidates(clusters.size());
   std::vector<Pair> pairs;
   for (std::size_t i = 0; i < clusters.size(); ++i) {
-    candidates[i] = evaluate(*this, map_, clusters[i], i, out[i], pairs);
+    candidates[i] = evaluate(*this, map_, clusters[i], i, offset, out[i], pairs);
   }
   // Step 3: passing pairs by increasing score; ties by cluster index, then landmark id.
   std::sort(pairs.begin(), pairs.end(), [&](const Pair& x, const Pair& y) {
@@ -132,8 +138,8 @@ std::vector<ClusterDecision> DecisionLayer::match(
 }
 
 std::vector<ClusterDecision> DecisionLayer::process(const std::vector<ClusterSummary>& clusters,
-                                                    StampNs stamp) {
-  std::vector<ClusterDecision> out = match(clusters);
+                                                    StampNs stamp, const OffsetCovariance& offset) {
+  std::vector<ClusterDecision> out = match(clusters, offset);
   for (std::size_t i = 0; i < clusters.size(); ++i) {
     ClusterDecision& d = out[i];
     if (d.is_new) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -182,8 +183,21 @@ std::vector<ClusterSummary> Pipeline::mappable(const RawCloud& cloud, FrameRepor
 void Pipeline::track(FrameReport& report, const std::vector<ClusterSummary>& mapped,
                      const Eigen::Isometry3d& T_map_camera) {
   Stopwatch watch;
-  report.decisions = mode_ == MapMode::kMapping ? decision_.process(mapped, report.stamp_ns)
-                                                : decision_.match(mapped);
+  // How far each pair's means may be apart: the filter's innovation covariance of the update the
+  // pair would make; a landmark of an earlier session the filter does not know yet counts with
+  // its stored mean and map_landmark_std, as it would enter.
+  const double s = config_.pipeline.map_landmark_std;
+  const OffsetCovariance offset = [&](std::size_t i, const Landmark& landmark) {
+    const LandmarkMeasurement m = measurement(mapped[i], landmark.id, T_map_camera);
+    std::optional<Eigen::Matrix3d> C = ekf_.association_covariance(m);
+    if (!C && !ekf_.knows_landmark(landmark.id)) {
+      C = ekf_.association_covariance(m, landmark.mean.cast<double>(),
+                                      s * s * Eigen::Matrix3d::Identity());
+    }
+    return C.value_or(Eigen::Matrix3d::Zero());
+  };
+  report.decisions = mode_ == MapMode::kMapping ? decision_.process(mapped, report.stamp_ns, offset)
+                                                : decision_.match(mapped, offset);
   report.ms.decision = watch.ms();
   watch = Stopwatch();
   correct(report, mapped, T_map_camera);  // the matched and new landmarks update the EKF

@@ -4,10 +4,12 @@
 // Per frame:
 //  1. Candidates of cluster i: the landmarks whose mean lies within `search_radius` of the
 //     cluster's mean, fetched by an R*Tree query of the map (never a scan of the whole map).
-//  2. For each candidate the divergence vector d (divergence.hpp, observation against landmark)
-//     and the combined score  s = sum over enabled k of weight_k * d_k / max_k : each divergence
-//     in units of its threshold, so s <= sum of enabled weights for every candidate that passes.
-//     A pair passes when every enabled d_k <= max_k.
+//  2. For each candidate the divergence vector d (divergence.hpp, observation against landmark;
+//     with an offset covariance C, the Gaussian KL is against the landmark's predictive in the
+//     map, N(m_l, S_l + C): where the filter is unsure where the landmark lies relative to the
+//     robot, a displaced cluster costs less) and the combined score  s = sum over enabled k of
+//     weight_k * d_k / max_k : each divergence in units of its threshold, so s <= sum of enabled
+//     weights for every candidate that passes. A pair passes when every enabled d_k <= max_k.
 //  3. Matching: passing pairs are taken in increasing score (ties: cluster index, then landmark
 //     id); a pair is accepted when neither its cluster nor its landmark is taken. So each cluster
 //     gets its best-scoring available candidate and a landmark matches at most one cluster per
@@ -26,6 +28,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "signature_slam/common/config.hpp"
@@ -45,6 +48,9 @@ struct DecisionConfig {
   bool use_gaussian_kl = true;  // switch
   // nats, KL(N_o || N_l): a whole object against a half view (BENCHMARKS.md, decision).
   double max_gaussian_kl = 25.0;
+  // switch; the KL is against the landmark widened by the offset covariance the caller gives
+  // (the pipeline: the filter's innovation covariance of the pair), or against S_l alone.
+  bool use_offset_covariance = true;
   bool use_gaussian_w2 = true;      // switch
   double max_gaussian_w2 = 0.5;     // m, W2(N_o, N_l); pose error plus a half-seen object's drift
   bool use_exponential_kl = true;   // switch
@@ -69,6 +75,7 @@ struct DecisionConfig {
     v("search_radius", search_radius, positive());
     v("use_gaussian_kl", use_gaussian_kl);
     v("max_gaussian_kl", max_gaussian_kl, positive());
+    v("use_offset_covariance", use_offset_covariance);
     v("use_gaussian_w2", use_gaussian_w2);
     v("max_gaussian_w2", max_gaussian_w2, positive());
     v("use_exponential_kl", use_exponential_kl);
@@ -102,6 +109,11 @@ struct ClusterDecision {
   bool absorbed = false;
 };
 
+/// The covariance (m^2, map frame) of the offset between a cluster's mean (by index into the
+/// frame's clusters) and a candidate landmark's mean that the pose and position uncertainty
+/// explain. An empty function: none (the landmark's shape S_l alone).
+using OffsetCovariance = std::function<Eigen::Matrix3d(std::size_t cluster, const Landmark&)>;
+
 class DecisionLayer {
  public:
   /// A plain config is checked here (ConfigError naming the key); the map must outlive the layer.
@@ -111,13 +123,15 @@ class DecisionLayer {
   /// ones. Throws std::invalid_argument naming the cluster when one is not a valid signature
   /// (n_points 0, non-finite values, covariance not PSD, probabilities not summing to 1,
   /// lambda <= 0, or colour bins differing from the map's); the map is then left unchanged.
-  std::vector<ClusterDecision> process(const std::vector<ClusterSummary>& clusters, StampNs stamp);
+  std::vector<ClusterDecision> process(const std::vector<ClusterSummary>& clusters, StampNs stamp,
+                                       const OffsetCovariance& offset = {});
 
   /// Steps 1-3 alone, the map left unchanged (localisation-only use): each cluster is matched,
   /// absorbed, or unmatched (`is_new` true with `landmark_id` 0: no landmark was made). The
   /// decisions of `process` for the same map and clusters, but for the ids of new landmarks.
   /// Throws as `process` does.
-  std::vector<ClusterDecision> match(const std::vector<ClusterSummary>& clusters) const;
+  std::vector<ClusterDecision> match(const std::vector<ClusterSummary>& clusters,
+                                     const OffsetCovariance& offset = {}) const;
 
   /// The combined score of a divergence vector under this layer's config.
   double score(const DivergenceVector& d) const;

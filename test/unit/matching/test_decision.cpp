@@ -108,6 +108,39 @@ TEST(Decision, ALandmarkMatchesAtMostOneClusterPerFrame) {
   EXPECT_TRUE(map.get(id).mean.isApprox(merged.mean, 1e-6f));
 }
 
+// With an offset covariance C the Gaussian KL is against N(m_l, S_l + C) (docs/model.md section
+// 6): a cluster 0.4 m from a landmark of spread (5 cm)^2 I, same shape, costs
+//   without C: 1/2 0.4^2 / 0.05^2 = 32 nats > 25 (W2 = 0.4 m passes): a new landmark;
+//   with C = (10 cm)^2 I, S = 0.0125 I: 1/2 [3 (0.0025 / 0.0125) - 3 + 3 ln 5 + 0.16 / 0.0125]
+//   = 1/2 [0.6 - 3 + 4.8283 + 12.8] = 7.6141 nats: the same landmark.
+TEST(Decision, TheOffsetCovarianceWidensTheLandmarkInTheGaussianKl) {
+  const ClusterSummary moved = cluster(kPlace + Eigen::Vector3d(0.4, 0, 0), kYellow);
+  std::vector<std::size_t> asked;
+  const OffsetCovariance offset = [&](std::size_t i, const Landmark& lm) {
+    asked.push_back(i);
+    EXPECT_EQ(lm.id, 1u);
+    return Eigen::Matrix3d(0.01 * Eigen::Matrix3d::Identity());
+  };
+  for (const bool use : {false, true}) {
+    MapStore map;
+    DecisionConfig cfg;
+    cfg.use_offset_covariance = use;
+    DecisionLayer layer(cfg, map);
+    layer.process({cluster(kPlace, kYellow)}, 1, offset);  // no candidate: C is never asked for
+    EXPECT_EQ(layer.match({moved}, offset)[0].is_new, !use);
+    const ClusterDecision d = layer.process({moved}, 2, offset)[0];
+    EXPECT_EQ(d.is_new, !use);
+    EXPECT_NEAR(d.divergences.gaussian_kl, use ? 7.6141 : 32.0, 1e-3);
+    EXPECT_NEAR(d.divergences.gaussian_w2, 0.4, 1e-6);
+  }
+  EXPECT_EQ(asked, (std::vector<std::size_t>{0, 0}));
+  // Without a function C is 0, as with the switch off.
+  MapStore map;
+  DecisionLayer layer(DecisionConfig{}, map);
+  layer.process({cluster(kPlace, kYellow)}, 1);
+  EXPECT_TRUE(layer.process({moved}, 2)[0].is_new);
+}
+
 // A cluster that passes against no landmark is new, even when another cluster took the landmark
 // it was compared with.
 TEST(Decision, AClusterFailingEveryThresholdIsNewNotAbsorbed) {
