@@ -128,13 +128,18 @@ class Search {
     return near >= static_cast<std::size_t>(config_.min_matches);
   }
 
+  // The matches of h with the noise of both positions and the query landmark's own drift.
   std::vector<PointPair> pairs(const Hypothesis& h) const {
     std::vector<PointPair> out;
     const Eigen::Matrix3d R = h.T.linear();
     for (const auto& [q, m] : h.matches) {
-      out.push_back({query_[q].landmark.mean.cast<double>(), map_[m].mean.cast<double>(),
-                     R * query_[q].position_covariance * R.transpose() +
-                         map_variance_ * Eigen::Matrix3d::Identity()});
+      const QueryLandmark& ql = query_[q];
+      const Eigen::Vector3d p = ql.landmark.mean.cast<double>();
+      const Eigen::Matrix3d C =
+          ql.position_covariance + relocalization::drift_covariance(model_, ql.drift, p, p);
+      out.push_back({p, map_[m].mean.cast<double>(),
+                     R * C * R.transpose() + map_variance_ * Eigen::Matrix3d::Identity(), ql.drift,
+                     ql.landmark.last_seen});
     }
     return out;
   }
@@ -271,6 +276,19 @@ std::vector<Hypothesis> hypotheses(const Search& search, const std::vector<Candi
 
 }  // namespace
 
+OdometryDrift OdometryDrift::since(const OdometryDrift& earlier) const {
+  return {translation - earlier.translation, rotation - earlier.rotation,
+          rotation_at - earlier.rotation_at, rotation_at2 - earlier.rotation_at2};
+}
+
+void OdometryDrift::add(double translation_variance, double rotation_variance,
+                        const Eigen::Vector3d& at) {
+  translation += translation_variance;
+  rotation += rotation_variance;
+  rotation_at += rotation_variance * at;
+  rotation_at2 += rotation_variance * at * at.transpose();
+}
+
 Relocalizer::Relocalizer(const Validated<RelocalizationConfig>& config,
                          const Validated<DecisionConfig>& decision, PoseModel model)
     : config_(*config), decision_(*decision), model_(model) {}
@@ -321,9 +339,9 @@ RelocalizationResult Relocalizer::search(const std::vector<QueryLandmark>& query
                      std::to_string(result.rival_matches);
     return result;
   }
-  const std::optional<Eigen::MatrixXd> covariance =
-      relocalization::fit_covariance(model_, best->T, search.pairs(*best));
-  if (!covariance) {
+  const std::optional<relocalization::PoseFit> fit =
+      relocalization::refine(model_, best->T, search.pairs(*best));
+  if (!fit) {
     result.message = text.str() + ", but they do not fix the pose (collinear)";
     return result;
   }
@@ -331,7 +349,7 @@ RelocalizationResult Relocalizer::search(const std::vector<QueryLandmark>& query
   for (const auto& [q, m] : best->matches) centroid += query[q].landmark.mean.cast<double>();
   centroid /= static_cast<double>(best->matches.size());
   const auto [position_std, heading_std] =
-      relocalization::pose_std(model_, best->T * reference.value_or(centroid), *covariance);
+      relocalization::pose_std(model_, fit->T * reference.value_or(centroid), fit->covariance);
   result.position_std = position_std;
   result.heading_std = heading_std;
   char precision[96];
@@ -344,8 +362,8 @@ RelocalizationResult Relocalizer::search(const std::vector<QueryLandmark>& query
     return result;
   }
   result.found = true;
-  result.T_map_query = best->T;
-  result.covariance = *covariance;
+  result.T_map_query = fit->T;
+  result.covariance = fit->covariance;
   for (const auto& [q, m] : best->matches) {
     result.matches.emplace_back(query[q].landmark.id, map[m].id);
   }

@@ -15,6 +15,10 @@ double weight(const PointPair& p) {
   return 3.0 / std::max(p.covariance.trace(), 1e-12);
 }
 
+// Gauss-Newton steps of `refine`: the search's transform is already a weighted fit of the same
+// matches, so a few steps converge.
+constexpr int kIterations = 5;
+
 }  // namespace
 
 Eigen::Isometry3d planar_from_two(const Eigen::Vector3d& q1, const Eigen::Vector3d& q2,
@@ -57,24 +61,75 @@ Eigen::Isometry3d fit(PoseModel model, const std::vector<PointPair>& pairs) {
   return T;
 }
 
-std::optional<Eigen::MatrixXd> fit_covariance(PoseModel model, const Eigen::Isometry3d& T,
-                                              const std::vector<PointPair>& pairs) {
+Eigen::Matrix3d drift_covariance(PoseModel model, const OdometryDrift& shared,
+                                 const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  // sum_k h_k (a - p_k)(b - p_k)^T from the sums; A is linear in its point, so
+  // sum_k h_k A(a - p_k) A(b - p_k)^T = sum_uv M_uv A(e_u) A(e_v)^T.
+  const Eigen::Matrix3d M = shared.rotation * a * b.transpose() -
+                            a * shared.rotation_at.transpose() -
+                            shared.rotation_at * b.transpose() + shared.rotation_at2;
+  Eigen::Matrix3d out = shared.translation * Eigen::Matrix3d::Identity();
+  for (int u = 0; u < 3; ++u) {
+    const Eigen::MatrixXd Au = ekf::rotation_action(model, Eigen::Vector3d::Unit(u));
+    for (int v = 0; v < 3; ++v) {
+      out += M(u, v) * Au * ekf::rotation_action(model, Eigen::Vector3d::Unit(v)).transpose();
+    }
+  }
+  return out;
+}
+
+std::optional<PoseFit> refine(PoseModel model, const Eigen::Isometry3d& T0,
+                              const std::vector<PointPair>& pairs) {
   const Eigen::Index n = ekf::pose_dim(model);
   const Eigen::Index rows = model == PoseModel::kPlanar ? 2 : 3;
-  Eigen::MatrixXd information = Eigen::MatrixXd::Zero(n, n);
-  for (const PointPair& p : pairs) {
-    // T q moved by the error: Exp(phi) (T q) + rho = T q + rho + rotation_action(T q) phi.
-    Eigen::MatrixXd J(rows, n);
-    J.leftCols(rows).setIdentity();
-    J.rightCols(n - rows) = ekf::rotation_action(model, T * p.query).topRows(rows);
-    const Eigen::MatrixXd C = p.covariance.topLeftCorner(rows, rows);
-    information += J.transpose() * C.llt().solve(J);
+  const auto count = static_cast<Eigen::Index>(pairs.size());
+  // The drift two query landmarks share is that of the one seen later.
+  const Eigen::Matrix3d R = T0.linear();
+  Eigen::MatrixXd sigma(rows * count, rows * count);
+  for (Eigen::Index i = 0; i < count; ++i) {
+    const PointPair& a = pairs[static_cast<std::size_t>(i)];
+    sigma.block(rows * i, rows * i, rows, rows) = a.covariance.topLeftCorner(rows, rows);
+    for (Eigen::Index j = 0; j < i; ++j) {
+      const PointPair& b = pairs[static_cast<std::size_t>(j)];
+      const OdometryDrift& shared = a.seen >= b.seen ? a.drift : b.drift;
+      const Eigen::Matrix3d C =
+          R * drift_covariance(model, shared, a.query, b.query) * R.transpose();
+      sigma.block(rows * i, rows * j, rows, rows) = C.topLeftCorner(rows, rows);
+      sigma.block(rows * j, rows * i, rows, rows) = C.topLeftCorner(rows, rows).transpose();
+    }
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(information);
-  const double largest = eig.eigenvalues().maxCoeff();
-  if (!(eig.eigenvalues().minCoeff() > 1e-9 * largest)) return std::nullopt;
-  Eigen::MatrixXd covariance = information.inverse();
-  return (0.5 * (covariance + covariance.transpose())).eval();
+  const Eigen::LLT<Eigen::MatrixXd> noise(sigma);
+  if (noise.info() != Eigen::Success) return std::nullopt;
+  // The residuals T q_i - m_i and their derivatives: T q moved by the error is
+  // Exp(phi) (T q) + rho = T q + rho + rotation_action(T q) phi.
+  Eigen::VectorXd r(rows * count);
+  Eigen::MatrixXd J(rows * count, n);
+  const auto linearise = [&](const Eigen::Isometry3d& T) {
+    for (Eigen::Index i = 0; i < count; ++i) {
+      const PointPair& p = pairs[static_cast<std::size_t>(i)];
+      const Eigen::Vector3d moved = T * p.query;
+      r.segment(rows * i, rows) = (moved - p.map).head(rows);
+      J.block(rows * i, 0, rows, rows).setIdentity();
+      J.block(rows * i, rows, rows, n - rows) = ekf::rotation_action(model, moved).topRows(rows);
+    }
+  };
+  PoseFit fit{T0, {}};
+  Eigen::MatrixXd information;
+  bool converged = false;
+  for (int iteration = 0;; ++iteration) {
+    linearise(fit.T);
+    const Eigen::MatrixXd weighted = noise.solve(J);  // Sigma^-1 J
+    information = J.transpose() * weighted;
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(information, Eigen::EigenvaluesOnly);
+    if (!(eig.eigenvalues().minCoeff() > 1e-9 * eig.eigenvalues().maxCoeff())) return std::nullopt;
+    if (converged || iteration == kIterations) break;
+    const Eigen::VectorXd step = -information.ldlt().solve(weighted.transpose() * r);
+    fit.T = ekf::retract(model, fit.T, step);
+    converged = step.norm() < 1e-9;
+  }
+  const Eigen::MatrixXd covariance = information.inverse();
+  fit.covariance = 0.5 * (covariance + covariance.transpose());
+  return fit;
 }
 
 std::pair<double, double> pose_std(PoseModel model, const Eigen::Vector3d& p,

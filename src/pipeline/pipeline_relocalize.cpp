@@ -80,22 +80,23 @@ void Pipeline::search(FrameReport& report, const std::vector<ClusterSummary>& ma
   failed_frames_ = 0;
 }
 
-// This frame's odometry, with the variances of the increments summed since the search began.
+// This frame's odometry, with the noise of the increments summed since the search began.
 void Pipeline::record_drift(StampNs stamp) {
-  Drift drift{stamp, T_odom_base_, 0.0, 0.0};
+  Drift drift{stamp, T_odom_base_, {}};
   if (!recent_odometry_.empty()) {
     const Drift& last = recent_odometry_.back();
     const Eigen::VectorXd q = ekf::odometry_noise(config_.ekf, ekf_.pose_model(),
                                                   last.T_odom_base.inverse() * T_odom_base_)
                                   .diagonal();
-    drift.translation = last.translation + q(0);
-    drift.rotation = last.rotation + q(q.size() - 1);
+    drift.total = last.total;
+    drift.total.add(q(0), q(q.size() - 1), T_odom_base_.translation());
   }
   recent_odometry_.push_back(drift);
 }
 
 // The local landmarks seen within the window (without odometry: in this frame), each with the
-// noise of a measured cluster mean plus the odometry's drift since it was last seen.
+// noise of a measured cluster mean and the odometry's drift since it was last seen (the search
+// takes the part of it after another landmark was seen as shared with that one).
 std::vector<QueryLandmark> Pipeline::query(StampNs stamp,
                                            const Eigen::Isometry3d& T_odom_camera) const {
   const bool odometry = config_.pipeline.use_odometry;
@@ -109,20 +110,14 @@ std::vector<QueryLandmark> Pipeline::query(StampNs stamp,
     if (!recent(lm)) continue;
     const Eigen::Vector3d mean = lm.mean.cast<double>();
     const double depth = std::max(0.0, (T_odom_camera.inverse() * mean).z());
-    Eigen::Matrix3d C = ekf::measurement_noise(
+    const Eigen::Matrix3d C = ekf::measurement_noise(
         config_.ekf, lm.covariance.cast<double>(),
         static_cast<std::size_t>(std::max(1.0f, std::round(lm.weight))), depth);
     const auto then = std::find_if(recent_odometry_.begin(), recent_odometry_.end(),
                                    [&](const Drift& d) { return d.stamp == lm.last_seen; });
-    if (then != recent_odometry_.end()) {
-      // The odometry's random walk since the landmark was seen: translation, and rotation
-      // acting on its distance from the robot.
-      const Drift& now = recent_odometry_.back();
-      const double lever = (mean - T_odom_base_.translation()).squaredNorm();
-      C += (now.translation - then->translation + (now.rotation - then->rotation) * lever) *
-           Eigen::Matrix3d::Identity();
-    }
-    out.push_back({lm, C});
+    OdometryDrift drift;
+    if (then != recent_odometry_.end()) drift = recent_odometry_.back().total.since(then->total);
+    out.push_back({lm, C, drift});
   }
   return out;
 }

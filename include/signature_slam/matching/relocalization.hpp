@@ -18,12 +18,15 @@
 //     if it explains at least `min_matches` query landmarks and `min_match_share` of them, and
 //     no distinct hypothesis (one that moves some query landmark more than `distinct_distance`
 //     away) explains more than (best - `ambiguity_margin`) of them: a symmetric layout is refused.
-//  5. Covariance. The information of the matches, sum J_i^T C_i^-1 J_i, with C_i the two
-//     positions' covariances and J_i the derivative of the moved query position with respect
-//     to the pose error (the EKF's right-invariant error, ekf_models.hpp), inverted. The pose is
-//     accepted only if it is that precise: at a reference point of the query frame (the robot),
-//     position std <= max_position_std and heading std <= max_heading_std. Matches crowded
-//     together fix the position but not the heading; the search then waits for more.
+//  5. Pose and covariance. The accepted transform is refined by generalised least squares over
+//     all its matches (Gauss-Newton on the EKF's right-invariant pose error, ekf_models.hpp):
+//     the residuals T q_i - m_i have the joint covariance of the two positions' noise plus the
+//     odometry drift the query landmarks share (a landmark seen 5 s ago and one seen 4 s ago
+//     moved together over the last 4 s: that part does not average out). The covariance is the
+//     inverse of J^T Sigma^-1 J. The pose is accepted only if it is that precise: at a
+//     reference point of the query frame (the robot), position std <= max_position_std and
+//     heading std <= max_heading_std. Matches crowded together fix the position but not the
+//     heading; the search then waits for more.
 #pragma once
 
 #include <Eigen/Core>
@@ -78,10 +81,30 @@ struct RelocalizationConfig {
   }
 };
 
+/// The odometry's random walk over a run of its increments k (the EKF's noise model: translation
+/// variance t_k per axis, rotation variance h_k per axis, at odometry position p_k, query frame).
+/// It moves a landmark q placed by odometry before the run, relative to the robot after it, by
+/// sum_k (translation_k + rotation_k acting on q - p_k), an error shared with every landmark
+/// placed before the same increments.
+struct OdometryDrift {
+  double translation = 0.0;                                // m^2, sum t_k
+  double rotation = 0.0;                                   // rad^2, sum h_k
+  Eigen::Vector3d rotation_at = Eigen::Vector3d::Zero();   // m rad^2, sum h_k p_k
+  Eigen::Matrix3d rotation_at2 = Eigen::Matrix3d::Zero();  // m^2 rad^2, sum h_k p_k p_k^T
+
+  /// The sums over the increments after `earlier` (both summed from the same start).
+  OdometryDrift since(const OdometryDrift& earlier) const;
+  /// Adds one increment.
+  void add(double translation_variance, double rotation_variance, const Eigen::Vector3d& at);
+};
+
 /// A landmark of the query set, in the query frame, with the uncertainty of its position.
 struct QueryLandmark {
-  Landmark landmark;                                              // signature, query frame
-  Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();  // m^2, of landmark.mean
+  Landmark landmark;  // signature, query frame
+  // m^2, of landmark.mean as measured then (sensor noise, the visible part of the object).
+  Eigen::Matrix3d position_covariance = Eigen::Matrix3d::Zero();
+  // The odometry's drift since landmark.last_seen (none for a landmark of this frame or a map).
+  OdometryDrift drift = {};
 };
 
 struct RelocalizationResult {

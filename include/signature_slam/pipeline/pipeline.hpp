@@ -203,13 +203,12 @@ class Pipeline {
   MapStore local_map_;
   DecisionLayer local_decision_;
   std::vector<Landmark> map_landmarks_;
-  // Per frame of the search: the odometry's variances summed over its increments since the search
+  // Per frame of the search: the odometry's noise summed over its increments since the search
   // began (the EKF's noise model), so that the drift between two frames is their difference.
   struct Drift {
     StampNs stamp;
     Eigen::Isometry3d T_odom_base;
-    double translation;  // m^2
-    double rotation;     // rad^2
+    OdometryDrift total;
   };
   std::vector<Drift> recent_odometry_;
   MapMode mode_ = MapMode::kMapping;

@@ -222,6 +222,53 @@ TEST(Relocalization, CovarianceIsTheInverseInformationOfTheMatches) {
   EXPECT_NEAR(r.heading_std, std::sqrt(s2 / 4), 1e-9);
 }
 
+TEST(Relocalization, OdometryDriftSharedByTheQueryDoesNotAverageOut) {
+  // The cross of the test above, each pair with variance s^2 per axis, every query landmark seen
+  // at the same earlier frame: the odometry's drift since then is one displacement of all four.
+  // A shared translation of variance D is indistinguishable from the pose's own: at the centroid
+  // the position variance is s^2 / 4 + D, not (s^2 + D) / 4; the heading is not affected. A
+  // shared heading drift of variance h about the robot (the origin, where the increments were)
+  // turns all four about it: the heading variance is s^2 / (4 d^2) + h, and the position at the
+  // robot, which such a turn does not move, is as without it.
+  const std::vector<Landmark> cross = {
+      object(1, {4, 3, 0.2}, 0, 0.1), object(2, {3, 4, 0.2}, 1, 0.1),
+      object(3, {2, 3, 0.2}, 2, 0.1), object(4, {3, 2, 0.2}, 3, 0.1)};
+  RelocalizationConfig loose;
+  loose.max_position_std = 1.0;
+  loose.max_heading_std = 1.0;
+  const Relocalizer relocalizer(loose, DecisionConfig(), PoseModel::kPlanar);
+  const double s2 = 0.0104;
+  const double D = 0.0025;
+  auto query = seen(cross, Eigen::Isometry3d::Identity(), 0.1);
+  for (QueryLandmark& q : query) q.drift.translation = D;
+  RelocalizationResult r = relocalizer.search(query, cross, 0.0004);
+  ASSERT_TRUE(r.found) << r.message;
+  EXPECT_NEAR(r.position_std, std::sqrt(s2 / 4 + D), 1e-9);
+  EXPECT_NEAR(r.heading_std, std::sqrt(s2 / 4), 1e-9);
+
+  const Eigen::Vector3d robot = Eigen::Vector3d::Zero();
+  const RelocalizationResult still =
+      relocalizer.search(seen(cross, Eigen::Isometry3d::Identity(), 0.1), cross, 0.0004, robot);
+  const double h = 0.0009;
+  query = seen(cross, Eigen::Isometry3d::Identity(), 0.1);
+  for (QueryLandmark& q : query) q.drift.add(0.0, h, robot);
+  r = relocalizer.search(query, cross, 0.0004, robot);
+  ASSERT_TRUE(r.found) << r.message;
+  EXPECT_NEAR(r.heading_std, std::sqrt(s2 / 4 + h), 1e-9);
+  EXPECT_NEAR(r.position_std, still.position_std, 1e-9);
+
+  // Two seen then and two seen now (no drift since): the later two are not displaced with the
+  // earlier ones, so the position is better fixed than when all four drifted, worse than when
+  // none did.
+  query = seen(cross, Eigen::Isometry3d::Identity(), 0.1);
+  for (std::size_t i = 0; i < 2; ++i) query[i].drift.translation = D;
+  for (std::size_t i = 2; i < 4; ++i) query[i].landmark.last_seen = 2;
+  r = relocalizer.search(query, cross, 0.0004);
+  ASSERT_TRUE(r.found) << r.message;
+  EXPECT_GT(r.position_std, std::sqrt(s2 / 4) + 1e-3);
+  EXPECT_LT(r.position_std, std::sqrt(s2 / 4 + D) - 1e-3);
+}
+
 TEST(Relocalization, SignatureDivergencesIgnoreTheRigidMotion) {
   // Turned and moved anywhere, a signature compares the same; at the best rotation (the shapes'
   // axes aligned) and the same mean it equals the decision layer's divergences.
