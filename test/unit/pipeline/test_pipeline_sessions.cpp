@@ -4,8 +4,9 @@
 // bad maps.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
-#include <set>
+#include <map>
 
 #include "signature_slam/pipeline/pipeline.hpp"
 #include "signature_slam/sim/simulator.hpp"
@@ -45,9 +46,6 @@ PipelineConfig config() {
   c.pipeline.min_landmark_points = 10;
   c.relocalization.max_position_std = 0.08;
   c.relocalization.max_heading_std = 0.035;
-  // At 160x120 the segmentation stage leaves too few landmarks for a precise search: with it the
-  // second session is found 0.22 m off, outside its own 3-sigma (BENCHMARKS.md, "Lifelong use").
-  c.segmentation.enabled = false;
   return c;
 }
 
@@ -62,19 +60,45 @@ Eigen::Isometry3d truth_in_map(const Eigen::Isometry3d& T_world_base, std::uint6
   return simulator.ground_truth(0).inverse() * T_world_base;
 }
 
+// Per first session: its true and estimated pose (map frame) at every frame.
+using Trajectory = std::vector<std::pair<Eigen::Isometry3d, Eigen::Isometry3d>>;
+std::map<std::uint64_t, Trajectory>& first_trajectories() {
+  static std::map<std::uint64_t, Trajectory> trajectories;
+  return trajectories;
+}
+
 // The map of one lap of the room of `seed` (a first session, from the origin), made once.
 MapStore first_session(std::uint64_t seed) {
   const std::string path = ::testing::TempDir() + "/sessions_" + std::to_string(seed) + ".db";
-  static std::set<std::uint64_t> made;
-  if (made.insert(seed).second) {
+  if (first_trajectories().count(seed) == 0) {
     PipelineConfig c = config();
     c.pipeline.start = "origin";
     Pipeline pipeline(c, mounting());
-    for (const SimulatedFrame& f : frames(room(), seed, 100))
-      pipeline.process(f.cloud, f.T_odom_base);
+    Trajectory trajectory;
+    for (const SimulatedFrame& f : frames(room(), seed, 100)) {
+      const FrameReport r = pipeline.process(f.cloud, f.T_odom_base);
+      trajectory.emplace_back(truth_in_map(f.T_map_base, seed), r.T_map_base);
+    }
     pipeline.map().save(path);
+    first_trajectories()[seed] = std::move(trajectory);
   }
   return MapStore::load(path);
+}
+
+// Where the map of `seed` puts the true pose T: the first session's estimate where it truly was
+// nearest, moved by the true offset. The landmarks there were placed with that estimate, so a
+// pose found in the map is judged against it; the first session's own drift (0.2 m after a lap
+// at 160x120) is the map's error, not the search's.
+Eigen::Isometry3d placed_by_map(std::uint64_t seed, const Eigen::Isometry3d& T) {
+  first_session(seed);
+  const Trajectory& poses = first_trajectories().at(seed);
+  const auto distance = [&](const Trajectory::value_type& p) {
+    return (p.first.translation() - T.translation()).norm();
+  };
+  const auto nearest =
+      std::min_element(poses.begin(), poses.end(),
+                       [&](const auto& a, const auto& b) { return distance(a) < distance(b); });
+  return nearest->second * nearest->first.inverse() * T;
 }
 
 std::vector<Landmark> landmarks(const MapStore& map) {
@@ -111,15 +135,15 @@ TEST(PipelineSessions, ASecondSessionElsewhereFindsItselfInTheMapFirst) {
     }
     if (found_at < 0) {
       found_at = i;
-      const Eigen::Isometry3d truth = truth_in_map(sequence[i].T_map_base, 5);
-      EXPECT_LT((r.T_map_base.translation() - truth.translation()).norm(), 0.15)
-          << r.relocalization.message;
+      const Eigen::Isometry3d placed = placed_by_map(5, truth_in_map(sequence[i].T_map_base, 5));
+      const Eigen::Vector3d error = r.T_map_base.translation() - placed.translation();
+      EXPECT_LT(error.norm(), 0.10) << r.relocalization.message;
       EXPECT_GE(r.relocalization.matches.size(), 3u);
       // An honest covariance: the error is within 3 standard deviations on each axis.
       const Eigen::MatrixXd P = pose_covariance_map_axes(pipeline.filter());
       EXPECT_GT(P(0, 0), 0.0);
-      EXPECT_LT(std::abs(r.T_map_base.translation().x() - truth.translation().x()),
-                3.0 * std::sqrt(P(0, 0)) + 0.02);
+      EXPECT_LT(std::abs(error.x()), 3.0 * std::sqrt(P(0, 0))) << r.relocalization.message;
+      EXPECT_LT(std::abs(error.y()), 3.0 * std::sqrt(P(1, 1))) << r.relocalization.message;
     }
     const Eigen::Isometry3d truth = truth_in_map(sequence[i].T_map_base, 5);
     EXPECT_LT((r.T_map_base.translation() - truth.translation()).norm(), 0.3) << "frame " << i;
