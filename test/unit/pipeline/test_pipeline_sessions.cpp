@@ -67,16 +67,11 @@ std::map<std::uint64_t, Trajectory>& first_trajectories() {
   return trajectories;
 }
 
-// The map of one lap of the room of `seed` (a first session, from the origin), made once. Its
-// decision layer does not widen the landmarks by the filter's offset covariance: with it the
-// revisits of this 160x120 lap make no duplicates, the map keeps 11 landmarks instead of 14, and
-// the search of the second session is found 0.156 m off, over the 0.15 m below (BENCHMARKS.md,
-// "Revisits with the segmentation stage"). The second sessions run at the defaults.
+// The map of one lap of the room of `seed` (a first session, from the origin), made once.
 MapStore first_session(std::uint64_t seed) {
   const std::string path = ::testing::TempDir() + "/sessions_" + std::to_string(seed) + ".db";
   if (first_trajectories().count(seed) == 0) {
     PipelineConfig c = config();
-    c.decision.use_offset_covariance = false;
     c.pipeline.start = "origin";
     Pipeline pipeline(c, mounting());
     Trajectory trajectory;
