@@ -17,7 +17,7 @@ sampler:
   prior_angle_shape: 2.0        # dimensionless; a0, Gamma shape of the angle rate lambda
   prior_angle_rate: 1.0         # angle units; b0, Gamma rate of lambda (prior mean lambda = 2)
   ess_fraction: 0.5         # fraction of L; resample when ESS < ess_fraction * L
-  threads: 2                # threads over particles; output does not depend on it
+  threads: 2                # threads over particles; output does not depend on it (on a machine whose cores are busy, 1 can be faster: BENCHMARKS.md, segmentation time)
 decision:
   search_radius: 0.8           # m, gate: landmarks whose mean is farther from the cluster mean are never candidates
   use_gaussian_kl: true        # switch, gate on KL(N_o || N_l)
@@ -111,7 +111,7 @@ features:
   normal_radius: 0.075      # m, neighbourhood of the normal PCA
   fpfh_radius: 0.10         # m, neighbourhood of SPFH and FPFH weighting (>= normal_radius; cost grows with it)
   colour_neighbours: 10     # points; k_c, neighbours per colour signature, the point itself included
-  threads: 2                # threads, OpenMP threads of the search, normal, FPFH, colour stages
+  threads: 2                # threads, OpenMP threads of the search, normal, FPFH, colour stages (on a machine whose cores are busy, 1 can be faster: BENCHMARKS.md, segmentation time)
 segmentation:                  # label-free over-segmentation ahead of the sampler (docs/model.md section 1b)
   enabled: true                # switch; segments as the sampler's units of assignment (false: every voxel alone)
   concavity_tolerance: 10.0    # deg, in (0, 90); neighbouring planes closer than this join even when concave
