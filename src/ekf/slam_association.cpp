@@ -11,7 +11,9 @@ std::optional<Eigen::Matrix3d> EkfSlam::association_covariance(const LandmarkMea
   if (slot != slots_.end()) {
     const Eigen::Index c = pose_dim_ + 3 * static_cast<Eigen::Index>(slot->second);
     const Eigen::Matrix3d P_mm = P_.block<3, 3>(c, c).selfadjointView<Eigen::Lower>();
-    return innovation_in_map(m, P_.block(c, 0, 3, pose_dim_), P_mm);
+    const Eigen::MatrixXd P_pose =
+        P_.topLeftCorner(pose_dim_, pose_dim_).selfadjointView<Eigen::Lower>();
+    return innovation_in_map(m, P_pose, P_.block(c, 0, 3, pose_dim_), P_mm);
   }
   const auto dormant = dormant_.find(m.landmark_id);
   if (dormant == dormant_.end()) return std::nullopt;
@@ -30,18 +32,17 @@ std::optional<Eigen::Matrix3d> EkfSlam::association_covariance(
   const Eigen::MatrixXd P_m_pose = -A * P_pose.middleRows(rotation_row_, r);
   const Eigen::Matrix3d P_mm =
       covariance + A * P_pose.block(rotation_row_, rotation_row_, r, r) * A.transpose();
-  return innovation_in_map(m, P_m_pose, P_mm);
+  return innovation_in_map(m, P_pose, P_m_pose, P_mm);
 }
 
 std::optional<Eigen::Matrix3d> EkfSlam::innovation_in_map(const LandmarkMeasurement& m,
+                                                          const Eigen::MatrixXd& P_pose,
                                                           const Eigen::MatrixXd& P_m_pose,
                                                           const Eigen::Matrix3d& P_mm) const {
   const std::optional<Prepared> prep = prepare(m);
   if (!prep) return std::nullopt;
   // H = [H_pose, H_landmark] on the pose and the landmark (update_one); the rest of H is zero.
   const ekf::ObservationJacobians H = ekf::observation_jacobians(model_, T_map_base_);
-  const Eigen::MatrixXd P_pose =
-      P_.topLeftCorner(pose_dim_, pose_dim_).selfadjointView<Eigen::Lower>();
   const Eigen::Matrix3d cross = H.H_landmark * P_m_pose * H.H_pose.transpose();
   const Eigen::Matrix3d S = H.H_pose * P_pose * H.H_pose.transpose() + cross + cross.transpose() +
                             H.H_landmark * P_mm * H.H_landmark.transpose() + prep->R;

@@ -1,10 +1,10 @@
 #include "signature_slam/eval/association_evaluation.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <utility>
 #include <vector>
+
+#include "signature_slam/eval/scene_evaluation.hpp"
 
 namespace signature_slam {
 namespace {
@@ -41,35 +41,6 @@ std::vector<std::uint32_t> cluster_objects(const RawCloud& cloud, const FrameRep
   return objects;
 }
 
-// The number of observation rows whose majority object (over their raw points) is each object.
-std::map<std::uint32_t, std::size_t> rows_per_object(const RawCloud& cloud,
-                                                     const FrameReport& report) {
-  std::vector<std::pair<std::int32_t, std::uint32_t>> row_labels;
-  for (std::size_t p = 0; p < cloud.size(); ++p) {
-    const std::int32_t row = report.features.point_of_raw[p];
-    if (row >= 0) row_labels.emplace_back(row, cloud.labels[p]);
-  }
-  std::sort(row_labels.begin(), row_labels.end());
-  std::map<std::uint32_t, std::size_t> rows;
-  for (std::size_t begin = 0; begin < row_labels.size();) {
-    std::size_t end = begin;
-    std::uint32_t best = 0;
-    std::size_t best_count = 0;
-    while (end < row_labels.size() && row_labels[end].first == row_labels[begin].first) {
-      std::size_t run = end;
-      while (run < row_labels.size() && row_labels[run] == row_labels[end]) ++run;
-      if (run - end > best_count) {
-        best_count = run - end;
-        best = row_labels[end].second;
-      }
-      end = run;
-    }
-    ++rows[best];
-    begin = end;
-  }
-  return rows;
-}
-
 }  // namespace
 
 double AssociationScores::precision() const {
@@ -93,8 +64,13 @@ AssociationScorer::AssociationScorer(double visit_gap_s, std::size_t seen_rows)
 
 void AssociationScorer::add(const RawCloud& cloud, const FrameReport& report) {
   const std::vector<std::uint32_t> objects = cluster_objects(cloud, report);
-  for (const auto& [object, rows] : rows_per_object(cloud, report)) {
-    if (object != 0 && rows >= seen_rows_) seen_.insert(object);
+  std::map<std::int64_t, std::size_t> rows_of_object;
+  for (const std::int64_t object :
+       object_of_rows(cloud, report.features, [](std::uint32_t label) { return label; })) {
+    ++rows_of_object[object];
+  }
+  for (const auto& [object, rows] : rows_of_object) {
+    if (object != 0 && rows >= seen_rows_) seen_.insert(static_cast<std::uint32_t>(object));
   }
   scores_.objects_seen = seen_.size();
   const double stamp_s = static_cast<double>(report.stamp_ns) * 1e-9;

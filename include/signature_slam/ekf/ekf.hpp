@@ -202,7 +202,10 @@ class EkfSlam {
     Eigen::Matrix3d R;  // m^2, base frame
   };
   std::optional<Prepared> prepare(const LandmarkMeasurement& m) const;
+  // S of measurement m in the map frame, from the pose block of P, the landmark-pose block and
+  // the landmark's own block.
   std::optional<Eigen::Matrix3d> innovation_in_map(const LandmarkMeasurement& m,
+                                                   const Eigen::MatrixXd& P_pose,
                                                    const Eigen::MatrixXd& P_m_pose,
                                                    const Eigen::Matrix3d& P_mm) const;
   void check_stamp(StampNs stamp, const char* what) const;
