@@ -57,6 +57,8 @@ pipeline:
   min_landmark_points: 30    # points: smaller clusters are shown but never become landmarks
   max_landmark_std: 0.3      # m: clusters with a larger std along their longest axis (walls, floor) are never mapped
   border_margin: 8           # px: clusters with a point this near the image border (cut by the view) are never mapped; 0 = off
+  min_outline_edge: 0.1      # fraction in [0, 1]: clusters whose outline steps back (farther surface or no depth) in less than this share of its samples (a piece of a wall or the floor, surrounded by the same surface) are never mapped; 0 = off
+  outline_gap: 0.05          # m (> 0): how much farther than the cluster the surface outside its outline must be (plus 3 sigma of ekf/meas_depth_coeff's depth noise) to count as behind it
   map_landmark_std: 0.05     # m: position std a landmark of a loaded map (earlier session) enters the filter with
   use_odometry: true         # switch: false runs a constant-pose motion model (no odometry tf)
   no_odometry_trans: 0.05    # m: translation noise std per frame when use_odometry is false

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "pipeline/outline.hpp"
 #include "signature_slam/common/stopwatch.hpp"
 #include "signature_slam/features/features.hpp"
 
@@ -40,26 +41,6 @@ double largest_variance(const Eigen::Matrix3d& sigma) {
   return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(sigma, Eigen::EigenvaluesOnly)
       .eigenvalues()
       .maxCoeff();
-}
-
-// Per observation row: whether a raw point of its voxel lies within `margin` pixels of the border
-// of the organised cloud (all false for an unorganised cloud or margin 0).
-std::vector<bool> rows_at_border(const RawCloud& cloud, const FeatureResult& features, int margin) {
-  std::vector<bool> cut(features.obs.size(), false);
-  const auto m = static_cast<std::uint32_t>(margin);
-  if (cloud.height <= 1 || m == 0 || features.point_of_raw.size() != cloud.size()) return cut;
-  const auto mark = [&](std::uint32_t u, std::uint32_t v) {
-    const std::int32_t row = features.point_of_raw[static_cast<std::size_t>(v) * cloud.width + u];
-    if (row >= 0) cut[static_cast<std::size_t>(row)] = true;
-  };
-  for (std::uint32_t v = 0; v < cloud.height; ++v) {
-    const bool edge_row = v < m || v + m >= cloud.height;
-    for (std::uint32_t u = 0; u < cloud.width; ++u) {
-      if (edge_row || u < m || u + m >= cloud.width) mark(u, v);
-      if (!edge_row && u + 1 == m && cloud.width > 2 * m) u = cloud.width - m - 1;
-    }
-  }
-  return cut;
 }
 
 MapStore checked(MapStore map) {
@@ -159,25 +140,52 @@ void Pipeline::predict(const Eigen::Isometry3d& T_odom_base, StampNs stamp) {
   T_odom_base_ = odometry;
 }
 
-// The clusters that become landmarks: enough points, compact (not a wall or the floor) and not
-// cut by the image border.
+// The clusters that become landmarks: enough points, compact (not a wall or the floor), not cut by
+// the image border, and standing in front of what surrounds them.
 std::vector<ClusterSummary> Pipeline::mappable(const RawCloud& cloud, FrameReport& report) const {
+  const PipelineOptions& options = config_.pipeline;
   const std::vector<bool> cut =
-      rows_at_border(cloud, report.features, config_.pipeline.border_margin);
-  std::vector<ClusterSummary> out;
-  const auto min_points = static_cast<std::size_t>(config_.pipeline.min_landmark_points);
-  const double max_variance = config_.pipeline.max_landmark_std * config_.pipeline.max_landmark_std;
+      outline::rows_at_border(cloud, report.features, options.border_margin);
+  const auto min_points = static_cast<std::size_t>(options.min_landmark_points);
+  const double max_variance = options.max_landmark_std * options.max_landmark_std;
+  std::vector<std::size_t> candidates;
   for (std::size_t i = 0; i < report.clusters.size(); ++i) {
     const ClusterSummary& c = report.clusters[i];
     if (c.n_points < min_points || largest_variance(c.sigma) > max_variance) continue;
-    if (std::any_of(c.point_indices.begin(), c.point_indices.end(),
-                    [&](std::uint32_t row) { return cut[row]; })) {
-      continue;
+    if (std::none_of(c.point_indices.begin(), c.point_indices.end(),
+                     [&](std::uint32_t row) { return cut[row]; })) {
+      candidates.push_back(i);
     }
-    report.mapped.push_back(i);
-    out.push_back(c);
+  }
+  const std::vector<double> edge = edge_shares(cloud, report, candidates);
+  std::vector<ClusterSummary> out;
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    if (edge[k] >= 0.0 && edge[k] < options.min_outline_edge) continue;
+    report.mapped.push_back(candidates[k]);
+    out.push_back(report.clusters[candidates[k]]);
   }
   return out;
+}
+
+// Per candidate cluster: outline::edge_shares over the raw pixels of its rows (-1: not checked).
+std::vector<double> Pipeline::edge_shares(const RawCloud& cloud, const FrameReport& report,
+                                          const std::vector<std::size_t>& candidates) const {
+  const auto& point_of_raw = report.features.point_of_raw;
+  if (config_.pipeline.min_outline_edge <= 0.0 || point_of_raw.size() != cloud.size()) {
+    return std::vector<double>(candidates.size(), -1.0);
+  }
+  std::vector<std::int32_t> candidate_of_row(report.features.obs.size(), -1);
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    for (const std::uint32_t row : report.clusters[candidates[k]].point_indices) {
+      candidate_of_row[row] = static_cast<std::int32_t>(k);
+    }
+  }
+  std::vector<std::int32_t> candidate_of_raw(cloud.size(), -1);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (point_of_raw[i] >= 0) candidate_of_raw[i] = candidate_of_row[point_of_raw[i]];
+  }
+  const outline::DepthStep step{config_.pipeline.outline_gap, config_.ekf.meas_depth_coeff};
+  return outline::edge_shares(cloud, candidate_of_raw, candidates.size(), step);
 }
 
 void Pipeline::track(FrameReport& report, const std::vector<ClusterSummary>& mapped,

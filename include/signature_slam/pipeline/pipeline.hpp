@@ -31,6 +31,12 @@ struct PipelineOptions {
   // wall strip, an object entering the view). Clusters with a point this near the border of an
   // organised cloud are not mapped (0: no check; unorganised clouds are never checked).
   int border_margin = 8;  // px
+  // A landmark is an object in front of the room: along some of its outline the depth image
+  // steps back (farther by outline_gap plus 3 sigma of ekf/meas_depth_coeff's depth noise) or has
+  // no depth. A piece of a wall or the floor is surrounded by the same surface. Clusters with a
+  // smaller share of such outline samples are not mapped (0: no check; organised clouds only).
+  double min_outline_edge = 0.1;  // fraction in [0, 1] of the outline samples
+  double outline_gap = 0.05;      // m, > 0: how much farther the surface behind an object lies
   // The map stores no position uncertainty: a landmark of an earlier session enters the filter at
   // its stored mean with this std on each axis (with start "origin" its first match relocalises
   // the robot).
@@ -49,6 +55,8 @@ struct PipelineOptions {
     v("min_landmark_points", min_landmark_points, at_least(1));
     v("max_landmark_std", max_landmark_std, positive());
     v("border_margin", border_margin, non_negative());
+    v("min_outline_edge", min_outline_edge, non_negative() && at_most(1.0));
+    v("outline_gap", outline_gap, positive());
     v("map_landmark_std", map_landmark_std, positive());
     v("use_odometry", use_odometry);
     v("no_odometry_trans", no_odometry_trans, positive());
@@ -177,6 +185,8 @@ class Pipeline {
  private:
   void predict(const Eigen::Isometry3d& T_odom_base, StampNs stamp);
   std::vector<ClusterSummary> mappable(const RawCloud& cloud, FrameReport& report) const;
+  std::vector<double> edge_shares(const RawCloud& cloud, const FrameReport& report,
+                                  const std::vector<std::size_t>& candidates) const;
   void track(FrameReport& report, const std::vector<ClusterSummary>& mapped,
              const Eigen::Isometry3d& T_map_camera);
   void correct(FrameReport& report, const std::vector<ClusterSummary>& mapped,

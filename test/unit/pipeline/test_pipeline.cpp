@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <set>
 
 #include "common/config_values.hpp"
@@ -105,6 +106,7 @@ TEST(Pipeline, WallsAndFloorAreNeverMapped) {
   PipelineConfig c = config();
   c.features.plane_removal = false;
   c.pipeline.border_margin = 0;  // this test is about the std alone
+  c.pipeline.min_outline_edge = 0.0;
   Pipeline pipeline(c, mounting());
   std::size_t wide = 0;
   for (const SimulatedFrame& f : frames(6)) {
@@ -158,6 +160,43 @@ TEST(Pipeline, ClustersCutByTheImageBorderAreNeverMapped) {
   EXPECT_EQ(cut_with, 0u);
   EXPECT_GT(cut_without, 0u);
   EXPECT_GT(mapped_with, 0u);
+}
+
+// The object (simulator label, 0 for the room's structure) most of a cluster's raw points show.
+std::uint32_t majority_label(const SimulatedFrame& f, const FrameReport& r, std::size_t cluster) {
+  std::vector<bool> in(r.features.obs.size(), false);
+  for (const std::uint32_t row : r.clusters[cluster].point_indices) in[row] = true;
+  std::map<std::uint32_t, std::size_t> count;
+  for (std::size_t i = 0; i < f.cloud.size(); ++i) {
+    const std::int32_t row = r.features.point_of_raw[i];
+    if (row >= 0 && in[static_cast<std::size_t>(row)]) ++count[f.cloud.labels[i]];
+  }
+  return std::max_element(count.begin(), count.end(),
+                          [](const auto& a, const auto& b) { return a.second < b.second; })
+      ->first;
+}
+
+TEST(Pipeline, PiecesOfTheRoomAreNotMappedObjectsAre) {
+  // With the outline check off, pieces of walls and floor that plane removal left pass every
+  // other test (so the check has work to do); with it none is mapped, and objects are mapped in
+  // nearly every frame they were before (a heavily occluded view may be refused).
+  PipelineConfig off = config();
+  off.pipeline.min_outline_edge = 0.0;
+  Pipeline with(config(), mounting()), without(off, mounting());
+  std::size_t structure_with = 0, structure_without = 0, objects_with = 0, objects_without = 0;
+  for (const SimulatedFrame& f : frames(60)) {
+    const FrameReport a = with.process(f.cloud, f.T_odom_base);
+    const FrameReport b = without.process(f.cloud, f.T_odom_base);
+    for (const std::size_t i : a.mapped)
+      (majority_label(f, a, i) == 0 ? structure_with : objects_with)++;
+    for (const std::size_t i : b.mapped) {
+      (majority_label(f, b, i) == 0 ? structure_without : objects_without)++;
+    }
+  }
+  EXPECT_EQ(structure_with, 0u);
+  EXPECT_GT(structure_without, 0u);
+  EXPECT_GE(objects_with, objects_without * 9 / 10);
+  EXPECT_GT(objects_with, 0u);
 }
 
 TEST(Pipeline, ReloadedMapContinuesItsIds) {
