@@ -23,8 +23,17 @@ list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(SignatureSlamTargets)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(PCL 1.10 REQUIRED COMPONENTS common io search kdtree filters features
-                                           sample_consensus segmentation)
+# PCL is needed only by the LCCP peer (eval's lccp_reference.cpp, cluster_cloud) and by the tests
+# that compare with PCL: a workspace without tests (scripts/setup --demo) builds without it.
+if(SIGNATURE_SLAM_CORE_ONLY OR NOT DEFINED CATKIN_ENABLE_TESTING OR CATKIN_ENABLE_TESTING)
+  set(SIGNATURE_SLAM_PCL_REQUIRED REQUIRED)
+endif()
+find_package(PCL 1.10 ${SIGNATURE_SLAM_PCL_REQUIRED} QUIET
+             COMPONENTS common io search kdtree filters features sample_consensus segmentation)
+if(NOT PCL_FOUND)
+  message(STATUS "PCL not found: cluster_cloud and PCL's LCCP peer (eval/lccp_reference.hpp) "
+                 "are not built; scripts/setup installs libpcl-dev")
+endif()
 find_package(SQLite3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)

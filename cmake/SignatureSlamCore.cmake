@@ -1,10 +1,10 @@
 # The ROS-free libraries, one folder per module in src/ and include/signature_slam/:
 #  - signature_slam_core: what a user links to do SLAM (common, io, features, segmentation,
-#    sampler, matching, ekf, pipeline, display). Public headers need only Eigen; PCL, SQLite,
-#    yaml-cpp, libpng stay private (PCL headers only in io/pcd_io.cpp).
+#    sampler, matching, ekf, pipeline, display). Public headers need only Eigen; SQLite,
+#    yaml-cpp, libpng stay private. No PCL.
 #  - signature_slam_sim: the simulated Kinect sequences (sim).
-#  - signature_slam_eval: metrics, association scoring and scene evaluation (eval); PCL's
-#    supervoxels + LCCP as the segmentation peer (lccp_reference.cpp).
+#  - signature_slam_eval: metrics, association scoring and scene evaluation (eval); with PCL
+#    found, PCL's supervoxels + LCCP as the segmentation peer (lccp_reference.cpp).
 # The PCL reference chain that tests and benchmarks compare the features with
 # (src/eval/pcl_reference.cpp, the one heavy PCL template unit) is built with the tests only
 # (cmake/SignatureSlamTests.cmake), so the node and the tools never wait for it.
@@ -74,7 +74,6 @@ set(SIGNATURE_SLAM_SIM_SOURCES
 set(SIGNATURE_SLAM_EVAL_SOURCES
   src/eval/association_evaluation.cpp
   src/eval/clustering_metrics.cpp
-  src/eval/lccp_reference.cpp
   src/eval/scene_evaluation.cpp
   src/eval/trajectory_alignment.cpp
   src/eval/trajectory_metrics.cpp)
@@ -85,19 +84,23 @@ target_include_directories(signature_slam_private INTERFACE ${PROJECT_SOURCE_DIR
 add_library(signature_slam_core SHARED ${SIGNATURE_SLAM_CORE_SOURCES})
 target_link_libraries(signature_slam_core
   PUBLIC Eigen3::Eigen
-  PRIVATE ${PCL_LIBRARIES} SQLite::SQLite3 yaml-cpp PNG::PNG OpenMP::OpenMP_CXX)
+  PRIVATE SQLite::SQLite3 yaml-cpp PNG::PNG OpenMP::OpenMP_CXX)
 add_library(signature_slam_sim SHARED ${SIGNATURE_SLAM_SIM_SOURCES})
 target_link_libraries(signature_slam_sim PUBLIC signature_slam_core)
 add_library(signature_slam_eval SHARED ${SIGNATURE_SLAM_EVAL_SOURCES})
-target_link_libraries(signature_slam_eval PUBLIC signature_slam_core PRIVATE ${PCL_LIBRARIES})
+target_link_libraries(signature_slam_eval PUBLIC signature_slam_core)
+if(PCL_FOUND)
+  target_sources(signature_slam_eval PRIVATE src/eval/lccp_reference.cpp)
+  target_include_directories(signature_slam_eval SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(signature_slam_eval PRIVATE ${PCL_DEFINITIONS})
+  target_link_libraries(signature_slam_eval PRIVATE ${PCL_LIBRARIES})
+endif()
 
 foreach(lib core sim eval)
   set(target signature_slam_${lib})
   add_library(signature_slam::${lib} ALIAS ${target})
   signature_slam_strict(${target})
   target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
-  target_include_directories(${target} SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-  target_compile_definitions(${target} PRIVATE ${PCL_DEFINITIONS})
   target_link_libraries(${target} PRIVATE signature_slam_private)
   if(NOT SIGNATURE_SLAM_CORE_ONLY)
     install(TARGETS ${target} LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
@@ -105,11 +108,18 @@ foreach(lib core sim eval)
 endforeach()
 if(NOT SIGNATURE_SLAM_CORE_ONLY)
   # Only public headers live in include/ (private ones are in src/<module>/).
-  install(DIRECTORY include/signature_slam/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+  if(PCL_FOUND)
+    install(DIRECTORY include/signature_slam/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+  else()
+    install(DIRECTORY include/signature_slam/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
+            PATTERN lccp_reference.hpp EXCLUDE)
+  endif()
 endif()
 
 # Offline tools (nodes/tools/) need only the ROS-free libraries, so they build in both modes.
-signature_slam_executable(nodes/tools/cluster_cloud.cpp signature_slam_eval)
+if(PCL_FOUND)
+  signature_slam_executable(nodes/tools/cluster_cloud.cpp signature_slam_eval)
+endif()
 signature_slam_executable(nodes/tools/ekf_replay.cpp signature_slam_core)
 signature_slam_executable(nodes/tools/evaluate_trajectory.cpp signature_slam_eval)
 signature_slam_executable(nodes/tools/extract_features.cpp signature_slam_core)
