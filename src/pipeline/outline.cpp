@@ -27,7 +27,8 @@ namespace {
 
 // Inverse depth (1/m) at pixel q of the cluster's surface through p, extended from the pixel
 // inward of p (as far from p as q, on the other side): 1/z is affine in the pixel coordinates on a
-// plane, so 2 / z_p - 1 / z_inward. Without a depth inward, the surface is taken fronto-parallel.
+// plane, so 2 / z_p - 1 / z_inward. Without a depth inward in the cluster (NaN), the surface is
+// taken fronto-parallel.
 double extended_inverse_depth(double z_p, double z_inward) {
   return std::isfinite(z_inward) ? 2.0 / z_p - 1.0 / z_inward : 1.0 / z_p;
 }
@@ -47,6 +48,10 @@ std::vector<double> edge_shares(const RawCloud& cloud,
     return inside ? static_cast<double>(cloud.xyz[3 * static_cast<std::size_t>(v * w + u) + 2])
                   : std::numeric_limits<double>::quiet_NaN();
   };
+  const auto in_cluster = [&](std::ptrdiff_t u, std::ptrdiff_t v, std::int32_t c) {
+    const bool inside = u >= 0 && v >= 0 && u < w && v < h;
+    return inside && cluster_of_raw[static_cast<std::size_t>(v * w + u)] == c;
+  };
   constexpr std::ptrdiff_t s = kStepPixels;
   const std::ptrdiff_t du[4] = {s, -s, 0, 0}, dv[4] = {0, 0, s, -s};
   for (std::ptrdiff_t v = 0; v < h; ++v) {
@@ -62,7 +67,9 @@ std::vector<double> edge_shares(const RawCloud& cloud,
         const double zq = depth(uq, vq);
         // Behind the surface extended to q; a surface that recedes to infinity within the step
         // (1/z <= 0 there) has nothing behind it.
-        const double z_inward = depth(u - du[d], v - dv[d]);
+        const double z_inward = in_cluster(u - du[d], v - dv[d], c)
+                                    ? depth(u - du[d], v - dv[d])
+                                    : std::numeric_limits<double>::quiet_NaN();
         const double wq = extended_inverse_depth(z, z_inward);
         const double tolerance = step.at(z, std::isfinite(z_inward));
         ++samples[k];

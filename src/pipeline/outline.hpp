@@ -38,10 +38,10 @@ std::vector<bool> rows_at_border(const RawCloud& cloud, const FeatureResult& fea
 /// 0 .. clusters - 1): of its outline samples, the pairs (p, q) with p a pixel of c and q the
 /// pixel kStepPixels away in one of the four image directions, inside the image and not in c,
 /// the share where q lies behind the cluster's surface extended to it (farther than that surface
-/// by step.at; the surface through p and the pixel as far inward, a plane: 1/z affine in the
-/// pixel coordinates) or has no depth (no return: out of the sensor's range, or the shadow an
-/// object casts). -1 for a cluster with no outline sample
-/// and for every cluster of an unorganised cloud.
+/// by step.at; the surface through p and the pixel as far inward when that is in c, a plane:
+/// 1/z affine in the pixel coordinates) or has no depth (no return: out of the sensor's range, or
+/// the shadow an object casts). -1 for a cluster with no outline sample and for every cluster of an
+/// unorganised cloud.
 std::vector<double> edge_shares(const RawCloud& cloud,
                                 const std::vector<std::int32_t>& cluster_of_raw,
                                 std::size_t clusters, const DepthStep& step);

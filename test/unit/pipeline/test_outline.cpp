@@ -98,6 +98,22 @@ TEST(EdgeShares, APieceOfASlantedPlaneIsNoObject) {
   EXPECT_DOUBLE_EQ(outline::edge_shares(cloud, square(), 1, kStep)[0], 0.0);
 }
 
+TEST(EdgeShares, ANarrowClusterIsExtendedFromItsOwnPixelsOnly) {
+  // A strip two pixels wide (columns 5-6, rows 3-6) at 2 m before a wall at 2.2 m, with an
+  // occluder at 1.8 m from column 7 on. Leftwards the pixel inward of p lies on the occluder, not
+  // in the strip, so the strip is taken fronto-parallel there: the wall is 0.2 m behind, 8 edges.
+  // (Extended through the occluder's 1.8 m, the surface would reach 2.25 m and hide them.)
+  // Rightwards the occluder is nearer: 8 samples, no edge. Up and down: 2 x 4 edges. 16 of 24.
+  RawCloud cloud = wall(2.2f);
+  set_depth(cloud, 7, kSize - 1, 0, kSize - 1, 1.8f);
+  set_depth(cloud, 5, 6, 3, 6, 2.0f);
+  std::vector<std::int32_t> strip(kSize * kSize, -1);
+  for (std::uint32_t v = 3; v <= 6; ++v) {
+    for (std::uint32_t u = 5; u <= 6; ++u) strip[v * kSize + u] = 0;
+  }
+  EXPECT_DOUBLE_EQ(outline::edge_shares(cloud, strip, 1, kStep)[0], 16.0 / 24.0);
+}
+
 TEST(EdgeShares, OnlySamplesInsideTheImageCount) {
   // Cluster 1, the 2 x 2 block in the image's corner, has partners rightwards and downwards only:
   // 2 x 2 + 2 x 2 = 8 samples, all on the wall 1 m behind it.

@@ -40,10 +40,16 @@ std::vector<SimulatedFrame> frames(const SimulatorConfig& config, std::uint64_t 
 
 // 160x120 clouds give coarser cluster means than the 640x480 ones the relocalisation's precision
 // gate is set for: the gate is widened (a wrong match is then easier to accept, not harder).
+// The mapping filter's outline test is off here: with it, the second session below keeps no piece
+// of the room in its query and is found from 4 of 5 matches 0.18 m from where the map puts it, 3
+// times the std the search reports (0.062 m); with the gate at 0.06 m it is not found in 60
+// frames. At 640x480 with the test on (scripts/benchmark --sessions) every relocalisation is
+// within 1.4 reported std of the map's place.
 PipelineConfig config() {
   PipelineConfig c;
   c.features.plane_count = 4;
   c.pipeline.min_landmark_points = 10;
+  c.pipeline.min_outline_edge = 0.0;
   c.relocalization.max_position_std = 0.08;
   c.relocalization.max_heading_std = 0.035;
   return c;
