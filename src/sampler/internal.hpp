@@ -107,4 +107,9 @@ void sample_frame(Particle& p, const Frame& frame, const SamplerConfig& config,
 void split_merge(Particle& p, const Frame& frame, const ClusterPrior& prior, double alpha,
                  double radius, int moves, Rng& rng);
 
+/// Systematic resampling (docs/model.md section 4): the particle each of the L pointers
+/// u + l / L (l = 0 .. L - 1, u in [0, 1 / L)) falls on in the cumulative normalised weights
+/// exp(log_weights). Particle i is picked floor(L w_i) or ceil(L w_i) times, L w_i on average.
+std::vector<std::size_t> systematic_picks(const std::vector<double>& log_weights, double u);
+
 }  // namespace signature_slam::detail

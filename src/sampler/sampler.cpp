@@ -124,19 +124,31 @@ void SmcSampler::Impl::weigh(SamplerDiagnostics& diag, bool has_points) {
   diag.clusters_alive = particles[diag.best_particle].clusters.size();
 }
 
+std::vector<std::size_t> detail::systematic_picks(const std::vector<double>& log_weights,
+                                                  double u) {
+  const std::size_t count = log_weights.size();
+  const double step = 1.0 / static_cast<double>(count);
+  std::vector<std::size_t> picks;
+  picks.reserve(count);
+  double cumulative = std::exp(log_weights[0]);
+  std::size_t j = 0;
+  for (std::size_t l = 0; l < count; ++l, u += step) {
+    while (u > cumulative && j + 1 < count) cumulative += std::exp(log_weights[++j]);
+    picks.push_back(j);
+  }
+  return picks;
+}
+
 // Systematic resampling: one uniform, L evenly spaced pointers into the cumulative weights.
 void SmcSampler::Impl::resample(Rng& rng) {
   const std::size_t count = particles.size();
-  const double step = 1.0 / static_cast<double>(count);
-  double u = std::uniform_real_distribution<double>(0.0, step)(rng);
+  const double u =
+      std::uniform_real_distribution<double>(0.0, 1.0 / static_cast<double>(count))(rng);
+  std::vector<double> log_weights(count);
+  for (std::size_t l = 0; l < count; ++l) log_weights[l] = particles[l].log_weight;
   std::vector<Particle> next;
   next.reserve(count);
-  double cumulative = std::exp(particles[0].log_weight);
-  std::size_t j = 0;
-  for (std::size_t l = 0; l < count; ++l, u += step) {
-    while (u > cumulative && j + 1 < count) cumulative += std::exp(particles[++j].log_weight);
-    next.push_back(particles[j]);
-  }
+  for (const std::size_t j : detail::systematic_picks(log_weights, u)) next.push_back(particles[j]);
   for (Particle& p : next) p.log_weight = -std::log(static_cast<double>(count));
   particles = std::move(next);
 }

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "common/config_values.hpp"
+#include "sampler/internal.hpp"
 #include "signature_slam/common/yaml_params.hpp"
 #include "signature_slam/eval/clustering_metrics.hpp"
 #include "signature_slam/sampler/sampler.hpp"
@@ -528,6 +529,41 @@ TEST(Sampler, WeightsNormalisedAndEssInRange) {
     resampled = resampled || r.diag.resampled;
   }
   EXPECT_TRUE(resampled);
+}
+
+TEST(Sampler, SystematicResamplingPicksInProportionToTheWeights) {
+  // L = 7 particles. Over R draws of the one uniform u in [0, 1/L), particle i must be picked
+  // L w_i times on average (the expectation over u is exact: its pointers cover L w_i of [0, 1)
+  // in length 1/L each), and floor(L w_i) or ceil(L w_i) times in every draw. Pearson's statistic
+  // of the total picks against R L w_i, 6 degrees of freedom: below 22.46, the 99.9 % quantile of
+  // chi-square(6) (systematic resampling has less variance than multinomial, so its statistic is
+  // well below; picking by sqrt(w) instead gives 22,000 here, uniformly 160,000).
+  const std::vector<double> w = {0.02, 0.08, 0.30, 0.05, 0.25, 0.20, 0.10};
+  const std::size_t L = w.size();
+  std::vector<double> log_w(L);
+  for (std::size_t i = 0; i < L; ++i) log_w[i] = std::log(w[i]);
+  Rng rng(21);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0 / static_cast<double>(L));
+  constexpr int kDraws = 20000;
+  std::vector<double> total(L, 0.0);
+  for (int r = 0; r < kDraws; ++r) {
+    const std::vector<std::size_t> picks = detail::systematic_picks(log_w, uniform(rng));
+    ASSERT_EQ(picks.size(), L);
+    std::vector<int> count(L, 0);
+    for (const std::size_t j : picks) ++count[j];
+    for (std::size_t i = 0; i < L; ++i) {
+      const double expected = static_cast<double>(L) * w[i];
+      EXPECT_GE(count[i], static_cast<int>(std::floor(expected + 1e-9))) << "particle " << i;
+      EXPECT_LE(count[i], static_cast<int>(std::ceil(expected - 1e-9))) << "particle " << i;
+      total[i] += count[i];
+    }
+  }
+  double chi2 = 0.0;
+  for (std::size_t i = 0; i < L; ++i) {
+    const double expected = kDraws * static_cast<double>(L) * w[i];
+    chi2 += (total[i] - expected) * (total[i] - expected) / expected;
+  }
+  EXPECT_LT(chi2, 22.46);
 }
 
 std::string config_error(SamplerConfig cfg) {
