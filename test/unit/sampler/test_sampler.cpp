@@ -87,12 +87,12 @@ struct RunScores {
 
 // One first-frame step on each of `runs` scenes drawn with their own seeds.
 std::vector<RunScores> score_runs(const std::vector<TrueCluster>& truth, int per_cluster,
-                                  bool colour, int runs) {
+                                  bool colour, int runs, const SamplerConfig& config) {
   std::vector<RunScores> out;
   for (int seed = 0; seed < runs; ++seed) {
     Rng data_rng(static_cast<std::uint64_t>(1000 + seed));
     const Scene scene = draw_scene(truth, per_cluster, data_rng, colour);
-    SmcSampler sampler{SamplerConfig{}};
+    SmcSampler sampler{config};
     Rng rng(static_cast<std::uint64_t>(seed));
     const FrameResult r = sampler.step(scene.obs, rng);
     out.push_back({r.clusters.size(),
@@ -118,26 +118,54 @@ TEST(Sampler, RecoversWellSeparatedClusters) {
     EXPECT_TRUE(c.sigma.allFinite());
   }
   EXPECT_EQ(total, scene.obs.size());
+}
+
+// The model-level tests below run at the tuned defaults and at neutral priors: the weakest proper
+// shape prior (nu0 = d + 2 = 5 pseudo-points, the same (2 cm)^2 prior mean of Sigma), a flat
+// colour prior (q0 = 1) and a unit Gamma(1, 1) angle prior. Their requirements are the same for
+// both; the figures in the comments are the defaults', the neutral priors' where they differ.
+class SamplerAtPriors : public ::testing::TestWithParam<bool> {
+ protected:
+  static SamplerConfig config() {
+    SamplerConfig c;
+    if (!GetParam()) return c;
+    c.prior.nu0 = 5.0;
+    c.prior.psi0 = Eigen::Matrix3d::Identity() * 0.0004;  // (nu0 - 4) (2 cm)^2
+    c.prior.q0 = 1.0;
+    c.prior.a0 = 1.0;
+    c.prior.b0 = 1.0;
+    return c;
+  }
+};
+
+INSTANTIATE_TEST_SUITE_P(Priors, SamplerAtPriors, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool>& param) {
+                           return param.param ? "Neutral" : "Defaults";
+                         });
+
+TEST_P(SamplerAtPriors, RecoversWellSeparatedClusters) {
   // Over 10 scenes: the right number of clusters in at least 9 and ARI >= 0.95 in those (on 30
-  // scenes one run split a cluster: 6 clusters, ARI 0.945), ARI >= 0.9 in every run.
+  // scenes one run split a cluster: 6 clusters, ARI 0.945; neutral: 10 of 10 exact), ARI >= 0.9
+  // in every run.
   int right = 0;
-  for (const RunScores& run : score_runs(separated(), 200, true, 10)) {
+  for (const RunScores& run : score_runs(separated(), 200, true, 10, config())) {
     EXPECT_GE(run.ari, 0.9);
     right += run.clusters == 5 && run.ari >= 0.95;
   }
   EXPECT_GE(right, 9);
 }
 
-TEST(Sampler, SeparatesClustersOverlappingInSpaceByColourAndAngle) {
+TEST_P(SamplerAtPriors, SeparatesClustersOverlappingInSpaceByColourAndAngle) {
   // Two clusters at the same place with the same 5 cm spread: only colour tells them apart. At
   // the defaults (q0 = 4) 9 of the 10 scenes come out exact; in the other the (2 cm)^2 shape prior
-  // of nu0 = 50 pseudo-points cuts spatial pieces off (5 clusters, ARI 0.74). Required: ARI >= 0.7
-  // in every run, exact (2 clusters, ARI >= 0.95) in at least 8, mean >= 0.9.
+  // of nu0 = 50 pseudo-points cuts spatial pieces off (5 clusters, ARI 0.74); neutral: 8 exact,
+  // two of 3 clusters (ARI 0.997, 0.899). Required: ARI >= 0.7 in every run, exact (2 clusters,
+  // ARI >= 0.95) in at least 8, mean >= 0.9.
   const std::vector<TrueCluster> truth = {{{0.0, 0.0, 1.0}, 0.05, peaked(0), 1.0},
                                           {{0.0, 0.0, 1.0}, 0.05, peaked(5), 1.0}};
   double sum = 0.0;
   int exact = 0;
-  for (const RunScores& run : score_runs(truth, 300, true, 10)) {
+  for (const RunScores& run : score_runs(truth, 300, true, 10, config())) {
     EXPECT_GE(run.ari, 0.7);
     sum += run.ari;
     exact += run.clusters == 2 && run.ari >= 0.95;
@@ -146,17 +174,17 @@ TEST(Sampler, SeparatesClustersOverlappingInSpaceByColourAndAngle) {
   EXPECT_GE(sum / 10.0, 0.9);
 }
 
-TEST(Sampler, OverlappingClustersWithoutColourResolvedByPosition) {
+TEST_P(SamplerAtPriors, OverlappingClustersWithoutColourResolvedByPosition) {
   // Two Gaussians of sd 3 cm whose centres are 4 sd apart, no colour, equal angle rates: their
   // tails overlap. The Bayes classifier errs on e = Phi(-2) = 2.3 % of the points, an ARI of
   // about (1 - 2e)^2 = 0.91 for two equal clusters. Known limitation: when the sequential pass
   // starts a cluster between the two, it absorbs both and single-site Gibbs sweeps cannot split
-  // it again (11 of 30 scenes ended as one cluster). Required: two clusters with ARI >= 0.81 in
-  // at least half of 10 runs.
+  // it again (11 of 30 scenes ended as one cluster; neutral: 6 of 10 resolved). Required: two
+  // clusters with ARI >= 0.81 in at least half of 10 runs.
   const std::vector<TrueCluster> truth = {{{0.0, 0.0, 1.0}, 0.03, peaked(0), 2.0},
                                           {{0.12, 0.0, 1.0}, 0.03, peaked(0), 2.0}};
   int resolved = 0;
-  for (const RunScores& run : score_runs(truth, 300, false, 10)) {
+  for (const RunScores& run : score_runs(truth, 300, false, 10, config())) {
     EXPECT_LE(run.clusters, 3u);
     resolved += run.clusters == 2 && run.ari >= 0.81;
   }
