@@ -107,6 +107,13 @@ void sample_frame(Particle& p, const Frame& frame, const SamplerConfig& config,
 void split_merge(Particle& p, const Frame& frame, const ClusterPrior& prior, double alpha,
                  double radius, int moves, Rng& rng);
 
+/// The next state of one cluster's statistics (docs/model.md section 3, step 2; T2 o T1): theta
+/// drawn from the cluster's posterior, then `m` auxiliary points z ~ F(. | theta) (colour_k colour
+/// draws each) in place of its position and angle statistics. In a frame without colour
+/// (colour_bins 0) the colour counts are carried over; a change in the number of bins resets them.
+ClusterStats transition(const ClusterStats& stats, const ClusterPrior& prior, int m,
+                        int colour_bins, int colour_k, Rng& rng);
+
 /// Systematic resampling (docs/model.md section 4): the particle each of the L pointers
 /// u + l / L (l = 0 .. L - 1, u in [0, 1 / L)) falls on in the cumulative normalised weights
 /// exp(log_weights). Particle i is picked floor(L w_i) or ceil(L w_i) times, L w_i on average.

@@ -9,11 +9,6 @@
 
 namespace signature_slam::detail {
 
-namespace {
-
-constexpr double kNegligible = 40.0;  // log of the weight ratio below which a term is dropped
-
-// The next state of one cluster's statistics: z_1..M ~ F(. | theta), theta ~ posterior (T2 o T1).
 // Colour transitions only in a frame with colour; otherwise its counts are carried over.
 ClusterStats transition(const ClusterStats& stats, const ClusterPrior& prior, int m,
                         int colour_bins, int colour_k, Rng& rng) {
@@ -30,6 +25,10 @@ ClusterStats transition(const ClusterStats& stats, const ClusterPrior& prior, in
   }
   return next;
 }
+
+namespace {
+
+constexpr double kNegligible = 40.0;  // log of the weight ratio below which a term is dropped
 
 struct Sweeper {
   Particle& p;

@@ -559,6 +559,45 @@ TEST(Sampler, WeightsNormalisedAndEssInRange) {
   EXPECT_TRUE(resampled);
 }
 
+TEST(Sampler, TheTransitionLeavesTheBaseMeasureInvariant) {
+  // docs/model.md section 3, step 2: from theta ~ G0 (a cluster with no points), M = 20 auxiliary
+  // points z ~ F(. | theta) and theta' ~ G0 | z, theta' ~ G0 again, however often it is applied.
+  // Over 20,000 chains of two transitions the draws of theta' must have G0's moments (defaults:
+  // mu0 = 0, E Sigma = Psi0 / (nu0 - 4) = 0.0004 I m^2, E delta = 1 / V, E lambda = a0 / b0 = 2).
+  // Standard errors of the means: mu 0.0032 m (Var mu = E Sigma / kappa0 = 0.2 m^2), Sigma's
+  // diagonal 0.15 % (IW variance 2 Psi^2 / ((nu0 - 4)^2 (nu0 - 6))), lambda 0.01 (Var = a0 / b0^2);
+  // the bounds are 4 to 8 of them. A transition that kept the old statistics or drew z from the
+  // wrong theta would pile points up and shrink Sigma and the spread of mu.
+  const SamplerConfig cfg;
+  const ClusterPrior& prior = cfg.prior;
+  constexpr int kBins = 9, kColourK = 10, kChains = 20000;
+  Rng rng(33);
+  Eigen::Vector3d mu_sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sigma_sum = Eigen::Matrix3d::Zero();
+  Eigen::VectorXd delta_sum = Eigen::VectorXd::Zero(kBins);
+  double lambda_sum = 0.0, mu_sq = 0.0;
+  for (int c = 0; c < kChains; ++c) {
+    ClusterStats stats(kBins);
+    for (int step = 0; step < 2; ++step) {
+      stats = detail::transition(stats, prior, cfg.M, kBins, kColourK, rng);
+    }
+    ASSERT_EQ(stats.n(), static_cast<double>(cfg.M));
+    const Theta theta = draw_theta(posterior(prior, stats), rng);
+    mu_sum += theta.mu;
+    mu_sq += theta.mu.squaredNorm();
+    sigma_sum += theta.sigma;
+    delta_sum += theta.delta;
+    lambda_sum += theta.lambda;
+  }
+  const Eigen::Matrix3d expected_sigma = prior.psi0 / (prior.nu0 - 4.0);
+  EXPECT_LT((mu_sum / kChains - prior.mu0).cwiseAbs().maxCoeff(), 0.013);
+  EXPECT_NEAR(mu_sq / kChains, expected_sigma.trace() / prior.kappa0,
+              0.05 * expected_sigma.trace() / prior.kappa0);
+  EXPECT_LT((sigma_sum / kChains - expected_sigma).norm(), 0.01 * expected_sigma.norm());
+  for (int j = 0; j < kBins; ++j) EXPECT_NEAR(delta_sum[j] / kChains, 1.0 / kBins, 0.003);
+  EXPECT_NEAR(lambda_sum / kChains, prior.a0 / prior.b0, 0.04);
+}
+
 TEST(Sampler, SystematicResamplingPicksInProportionToTheWeights) {
   // L = 7 particles. Over R draws of the one uniform u in [0, 1/L), particle i must be picked
   // L w_i times on average (the expectation over u is exact: its pointers cover L w_i of [0, 1)
