@@ -324,6 +324,81 @@ TEST(Sampler, IncrementalWeightIsTheSequentialPredictive) {
   EXPECT_NEAR(sampler.step(obs, rng).diag.log_evidence, expected, 1e-9);
 }
 
+// A frame after the first, L = S = 1, M = 0 (the transition keeps only a cluster's size m, so
+// every surviving cluster predicts as G0 before it gets this frame's points). Frame 1 is one point,
+// one cluster with m = 1; deletion (rho = 0.5) leaves m = 1 or kills it. Frame 2 is x2, x3. With
+// p0 = p(. | G0) and p23 = p(x3 | x2) (docs/model.md section 4):
+//   x2 joins the old cluster (m = 1):  log w = log p0(x2) + log[(2 p23 + alpha p0(x3)) / (alpha +
+//   2)] x2 opens a new one:                log w = log p0(x2) + log[(m p0(x3) + p23 + alpha p0(x3))
+//                                                              / (alpha + m + 1)], m = 0 or 1
+// (the first point's normaliser (m + alpha) p0(x2) / (alpha + m) is p0(x2) whatever m). Every run
+// must give one of these to 1e-9, and the old cluster must survive in about half of 400 runs:
+// P = 1 - rho = 0.5, standard error 0.025, bound 4 of them.
+TEST(Sampler, IncrementalWeightAfterDeletionIsTheSequentialPredictive) {
+  SamplerConfig cfg;
+  cfg.L = 1;
+  cfg.S = 1;
+  cfg.M = 0;
+  cfg.alpha = 0.7;
+  const auto frame = [](std::initializer_list<double> xyz, std::initializer_list<double> angles,
+                        std::initializer_list<int> colours) {
+    Observations obs;
+    const auto n = static_cast<Eigen::Index>(angles.size());
+    obs.positions = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+        xyz.begin(), n, 3);
+    obs.angles = Eigen::Map<const Eigen::VectorXd>(angles.begin(), n);
+    obs.colour_counts.resize(n, 3);
+    for (Eigen::Index i = 0; i < 3 * n; ++i) obs.colour_counts(i / 3, i % 3) = colours.begin()[i];
+    obs.colour_k = 3;
+    return obs;
+  };
+  const Observations first = frame({0.1, 0.0, 1.0}, {0.3}, {2, 1, 0});
+  const Observations second =
+      frame({0.12, 0.01, 1.0, 0.13, 0.02, 1.01}, {0.4, 0.5}, {1, 2, 0, 0, 3, 0});
+  const ClusterPrior& prior = cfg.prior;
+  const ClusterStats empty(3);
+  ClusterStats with_x2(3);
+  const std::int32_t bins[2] = {0, 1};
+  const std::int32_t counts[2] = {1, 2};
+  const Eigen::Vector3d s2 = second.positions.row(0).transpose();
+  const Eigen::Vector3d s3 = second.positions.row(1).transpose();
+  with_x2.add(s2, SparseColour{bins, counts, 2}, 0.4);
+  const double a = cfg.alpha;
+  const double p0_x2 =
+      std::exp(log_predictive(posterior(prior, empty), s2, Eigen::Vector3i(1, 2, 0), 0.4));
+  const double p0_x3 =
+      std::exp(log_predictive(posterior(prior, empty), s3, Eigen::Vector3i(0, 3, 0), 0.5));
+  const double p23 =
+      std::exp(log_predictive(posterior(prior, with_x2), s3, Eigen::Vector3i(0, 3, 0), 0.5));
+  const double joined = std::log(p0_x2 * (2.0 * p23 + a * p0_x3) / (a + 2.0));
+  const auto opened = [&](double m) {
+    return std::log(p0_x2 * (m * p0_x3 + p23 + a * p0_x3) / (a + m + 1.0));
+  };
+  constexpr int kRuns = 400;
+  int survived = 0;
+  for (int seed = 0; seed < kRuns; ++seed) {
+    SmcSampler sampler(cfg);
+    Rng rng(static_cast<std::uint64_t>(seed));
+    const std::uint64_t old_id = sampler.step(first, rng).clusters.at(0).id;
+    const FrameResult r = sampler.step(second, rng);
+    const double log_w = r.diag.log_evidence;
+    const bool x2_joined_old =
+        std::any_of(r.clusters.begin(), r.clusters.end(), [&](const ClusterSummary& c) {
+          return c.id == old_id &&
+                 std::count(c.point_indices.begin(), c.point_indices.end(), 0u) > 0;
+        });
+    if (x2_joined_old) {
+      EXPECT_NEAR(log_w, joined, 1e-9) << "seed " << seed;
+      ++survived;
+    } else if (std::abs(log_w - opened(1.0)) < 1e-9) {
+      ++survived;
+    } else {
+      EXPECT_NEAR(log_w, opened(0.0), 1e-9) << "seed " << seed;
+    }
+  }
+  EXPECT_NEAR(static_cast<double>(survived) / kRuns, 1.0 - cfg.rho, 0.1);
+}
+
 // log marginal likelihood of a set of points: the chain rule over reference predictives.
 double log_marginal(const ClusterPrior& prior, const Observations& obs,
                     const std::vector<int>& members) {
