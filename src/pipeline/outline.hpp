@@ -23,8 +23,8 @@ constexpr int kStepPixels = 2;
 /// variance (1 + 4 + 1) sigma^2; (1 + 1) sigma^2 when the surface is extended without the inward
 /// pixel.
 struct DepthStep {
-  double gap = 0.05;   // m
-  double noise = 0.0;  // 1/m
+  double gap;    // m (pipeline/outline_gap)
+  double noise;  // 1/m (ekf/meas_depth_coeff)
   double at(double z, bool from_two_pixels) const {
     return gap + 3.0 * std::sqrt(from_two_pixels ? 6.0 : 2.0) * noise * z * z;
   }

@@ -171,7 +171,8 @@ std::vector<ClusterSummary> Pipeline::mappable(const RawCloud& cloud, FrameRepor
 std::vector<double> Pipeline::edge_shares(const RawCloud& cloud, const FrameReport& report,
                                           const std::vector<std::size_t>& candidates) const {
   const auto& point_of_raw = report.features.point_of_raw;
-  if (config_.pipeline.min_outline_edge <= 0.0 || point_of_raw.size() != cloud.size()) {
+  if (config_.pipeline.min_outline_edge <= 0.0 || candidates.empty() || cloud.height <= 1 ||
+      point_of_raw.size() != cloud.size()) {
     return std::vector<double>(candidates.size(), -1.0);
   }
   std::vector<std::int32_t> candidate_of_row(report.features.obs.size(), -1);

@@ -40,11 +40,9 @@ std::vector<SimulatedFrame> frames(const SimulatorConfig& config, std::uint64_t 
 
 // 160x120 clouds give coarser cluster means than the 640x480 ones the relocalisation's precision
 // gate is set for: the gate is widened (a wrong match is then easier to accept, not harder).
-// The mapping filter's outline test is off here: with it, the second session below keeps no piece
-// of the room in its query and is found from 4 of 5 matches 0.18 m from where the map puts it, 3
-// times the std the search reports (0.062 m); with the gate at 0.06 m it is not found in 60
-// frames. At 640x480 with the test on (scripts/benchmark --sessions) every relocalisation is
-// within 1.4 reported std of the map's place.
+// The mapping filter's outline test is off here: at 160x120 with it on, the search's reported
+// covariance is optimistic for the second session below (BENCHMARKS.md, "With the outline test of
+// the mapping filter"); the 640x480 sessions benchmark runs with it on.
 PipelineConfig config() {
   PipelineConfig c;
   c.features.plane_count = 4;
