@@ -72,19 +72,32 @@ struct FragmentSides {
 FragmentSides fragment_sides(const Cells& cells, const std::vector<std::uint32_t>& region,
                              const std::vector<std::uint8_t>& fragment) {
   const std::size_t n = cells.count();
+  std::vector<Eigen::Vector3d> centroid(n);
+  for (std::size_t c = 0; c < n; ++c) centroid[c] = cells.moments[c].mean();
+  // Each fragment's neighbours that are not fragments, in neighbour order.
+  FragmentSides next;
+  next.begin.assign(n + 1, 0);
+  for (std::uint32_t a = 0; a < n; ++a) {
+    for (std::uint32_t e = cells.begin[a]; e < cells.begin[a + 1] && fragment[a] != 0; ++e) {
+      if (fragment[cells.index[e]] == 0) next.index.push_back(cells.index[e]);
+    }
+    next.begin[a + 1] = static_cast<std::uint32_t>(next.index.size());
+  }
+  std::vector<std::uint32_t> seen(n, 0);  // the fragment + 1 that last met the cell
   FragmentSides out;
   out.begin.assign(n + 1, 0);
   for (std::uint32_t a = 0; a < n; ++a) {
     const std::size_t first = out.index.size();
-    const Eigen::Vector3d at = cells.moments[a].mean();
     const auto side = [&](std::uint32_t b) {
+      if (seen[b] == a + 1) return;
+      seen[b] = a + 1;
       const auto same =
           std::find_if(out.index.begin() + static_cast<std::ptrdiff_t>(first), out.index.end(),
                        [&](std::uint32_t s) { return region[s] == region[b]; });
       if (same == out.index.end()) {
         out.index.push_back(b);
-      } else if ((cells.moments[b].mean() - at).squaredNorm() <
-                 (cells.moments[*same].mean() - at).squaredNorm()) {
+      } else if ((centroid[b] - centroid[a]).squaredNorm() <
+                 (centroid[*same] - centroid[a]).squaredNorm()) {
         *same = b;
       }
     };
@@ -94,9 +107,7 @@ FragmentSides fragment_sides(const Cells& cells, const std::vector<std::uint32_t
         side(b);
         continue;
       }
-      for (std::uint32_t f = cells.begin[b]; f < cells.begin[b + 1]; ++f) {
-        if (fragment[cells.index[f]] == 0) side(cells.index[f]);
-      }
+      for (std::uint32_t f = next.begin[b]; f < next.begin[b + 1]; ++f) side(next.index[f]);
     }
     out.begin[a + 1] = static_cast<std::uint32_t>(out.index.size());
   }
@@ -173,6 +184,7 @@ std::vector<std::uint32_t> segment_cells(const RawCloud& cloud, const RowPoints&
   UnionFind joined(n);
   for (std::uint32_t c = 0; c < n; ++c) joined.join(c, region[c]);
   const auto test = [&](std::uint32_t a, std::uint32_t b) {
+    if (joined.find(a) == joined.find(b)) return;  // already one segment: nothing to learn
     ++stats.boundary_pairs;
     const double reach = (own[a].centroid - own[b].centroid).norm();
     const double slack = config.smoothness * std::max(cells.size[a], cells.size[b]);

@@ -61,7 +61,7 @@ struct SegmentationStats {
   std::size_t cells = 0;           // cells (voxels or their subdivisions)
   std::size_t fine_voxels = 0;     // voxels subdivided
   std::size_t fragment_cells = 0;  // cells of regions too small for a plane of their own
-  std::size_t boundary_pairs = 0;  // neighbouring cells of different smooth regions examined
+  std::size_t boundary_pairs = 0;  // cells of two smooth regions not yet joined, examined
   std::size_t joined_pairs = 0;    // of those, connected (stage 2)
   double ms = 0.0;                 // ms, the whole segment() call
 };
