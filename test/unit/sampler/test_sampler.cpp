@@ -328,9 +328,10 @@ TEST(Sampler, IncrementalWeightIsTheSequentialPredictive) {
 // every surviving cluster predicts as G0 before it gets this frame's points). Frame 1 is one point,
 // one cluster with m = 1; deletion (rho = 0.5) leaves m = 1 or kills it. Frame 2 is x2, x3. With
 // p0 = p(. | G0) and p23 = p(x3 | x2) (docs/model.md section 4):
-//   x2 joins the old cluster (m = 1):  log w = log p0(x2) + log[(2 p23 + alpha p0(x3)) / (alpha +
-//   2)] x2 opens a new one:                log w = log p0(x2) + log[(m p0(x3) + p23 + alpha p0(x3))
-//                                                              / (alpha + m + 1)], m = 0 or 1
+//   x2 joins the old cluster (m = 1):
+//     log w = log p0(x2) + log[(2 p23 + alpha p0(x3)) / (alpha + 2)]
+//   x2 opens a new one, the old cluster kept (m = 1) or deleted (m = 0):
+//     log w = log p0(x2) + log[(m p0(x3) + p23 + alpha p0(x3)) / (alpha + m + 1)]
 // (the first point's normaliser (m + alpha) p0(x2) / (alpha + m) is p0(x2) whatever m). Every run
 // must give one of these to 1e-9, and the old cluster must survive in about half of 400 runs:
 // P = 1 - rho = 0.5, standard error 0.025, bound 4 of them.
