@@ -107,13 +107,14 @@ foreach(lib core sim eval)
   endif()
 endforeach()
 if(NOT SIGNATURE_SLAM_CORE_ONLY)
-  # Only public headers live in include/ (private ones are in src/<module>/).
-  if(PCL_FOUND)
-    install(DIRECTORY include/signature_slam/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-  else()
-    install(DIRECTORY include/signature_slam/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
-            PATTERN lccp_reference.hpp EXCLUDE)
+  # Only public headers live in include/ (private ones are in src/<module>/); the LCCP peer's
+  # header only when its library is built.
+  set(header_filter)
+  if(NOT PCL_FOUND)
+    set(header_filter PATTERN lccp_reference.hpp EXCLUDE)
   endif()
+  install(DIRECTORY include/signature_slam/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
+          ${header_filter})
 endif()
 
 # Offline tools (nodes/tools/) need only the ROS-free libraries, so they build in both modes.
