@@ -23,7 +23,7 @@ decision:
   use_gaussian_kl: true        # switch, gate on KL(N_o || N_l)
   max_gaussian_kl: 25.0        # nats, threshold on KL(N_o || N_l)
   use_offset_covariance: true  # switch, KL against the landmark widened by the filter's uncertainty of where it lies relative to the robot
-  use_gaussian_w2: true        # switch, gate on the 2-Wasserstein distance
+  use_gaussian_w2: true        # switch, gate on the 2-Wasserstein distance of pairs without the offset covariance (with it the filter's uncertainty judges the location)
   max_gaussian_w2: 0.5         # m, threshold on W2(N_o, N_l)
   use_exponential_kl: true     # switch, gate on KL(Exp_o || Exp_l)
   max_exponential_kl: 1.5      # nats, threshold on KL(Exp_o || Exp_l)

@@ -62,6 +62,14 @@ SignatureView view_of(const ClusterSummary& c) {
   return {c.mu, c.sigma, c.colour_probs, c.lambda};
 }
 
+// The gates of a pair whose KL is against the landmark's predictive: the location is judged
+// against the filter's uncertainty there (and by the filter's own gate after), so W2's bound in
+// metres, which the drift before a loop closes outgrows, is left out of the gates and the score.
+DecisionConfig predictive_gates(DecisionConfig c) {
+  c.use_gaussian_w2 = false;
+  return c;
+}
+
 // Steps 1-2 for cluster i: its candidates (landmark means within the radius), the lowest-score
 // pair reported for it, and the pairs that pass every enabled threshold.
 std::vector<Landmark> evaluate(const DecisionLayer& layer, const MapStore& map,
@@ -69,6 +77,8 @@ std::vector<Landmark> evaluate(const DecisionLayer& layer, const MapStore& map,
                                const OffsetCovariance& offset, ClusterDecision& out,
                                std::vector<Pair>& pairs) {
   const DecisionConfig& cfg = layer.config();
+  const bool widened = cfg.use_offset_covariance && static_cast<bool>(offset);
+  const DecisionConfig gates = widened ? predictive_gates(cfg) : cfg;
   std::vector<Landmark> near = map.query_box(c.mu, cfg.search_radius);
   near.erase(std::remove_if(near.begin(), near.end(),
                             [&](const Landmark& lm) {
@@ -78,14 +88,14 @@ std::vector<Landmark> evaluate(const DecisionLayer& layer, const MapStore& map,
   out.candidates = near.size();
   for (std::size_t k = 0; k < near.size(); ++k) {
     DivergenceVector d = divergences(view_of(c), near[k].view(), cfg.covariance_floor);
-    if (cfg.use_offset_covariance && offset) {
+    if (widened) {
       const Eigen::Matrix3d predictive = near[k].view().covariance + offset(i, near[k]);
       d.gaussian_kl =
           gaussian_kl(c.mu, c.sigma, near[k].mean.cast<double>(), predictive, cfg.covariance_floor);
     }
-    const double s = layer.score(d);
+    const double s = decision_score(gates, d);
     if (k == 0 || s < out.score) out = {0, true, d, s, near[k].id, near.size()};
-    if (layer.passes(d)) pairs.push_back({d, s, i, k});
+    if (decision_passes(gates, d)) pairs.push_back({d, s, i, k});
   }
   return near;
 }

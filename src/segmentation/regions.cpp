@@ -61,6 +61,59 @@ bool connects(const Plane& a, const Plane& b, double reach, double slack, double
   return a.normal.dot(offset) > 0.0 && b.normal.dot(offset) < 0.0;
 }
 
+// Per fragment cell, the cells it is compared across and whose planes its points may take: for
+// every region with a cell within two steps of it through fragments, the nearest such cell. A
+// crease leaves up to two fragment cells across it (each window reaches one cell beyond its own).
+struct FragmentSides {
+  std::vector<std::uint32_t> begin;  // sides of fragment c: index[begin[c] .. begin[c + 1])
+  std::vector<std::uint32_t> index;
+};
+
+FragmentSides fragment_sides(const Cells& cells, const std::vector<std::uint32_t>& region,
+                             const std::vector<std::uint8_t>& fragment) {
+  const std::size_t n = cells.count();
+  std::vector<Eigen::Vector3d> centroid(n);
+  for (std::size_t c = 0; c < n; ++c) centroid[c] = cells.moments[c].mean();
+  // Each fragment's neighbours that are not fragments, in neighbour order.
+  FragmentSides next;
+  next.begin.assign(n + 1, 0);
+  for (std::uint32_t a = 0; a < n; ++a) {
+    for (std::uint32_t e = cells.begin[a]; e < cells.begin[a + 1] && fragment[a] != 0; ++e) {
+      if (fragment[cells.index[e]] == 0) next.index.push_back(cells.index[e]);
+    }
+    next.begin[a + 1] = static_cast<std::uint32_t>(next.index.size());
+  }
+  std::vector<std::uint32_t> seen(n, 0);  // the fragment + 1 that last met the cell
+  FragmentSides out;
+  out.begin.assign(n + 1, 0);
+  for (std::uint32_t a = 0; a < n; ++a) {
+    const std::size_t first = out.index.size();
+    const auto side = [&](std::uint32_t b) {
+      if (seen[b] == a + 1) return;
+      seen[b] = a + 1;
+      const auto same =
+          std::find_if(out.index.begin() + static_cast<std::ptrdiff_t>(first), out.index.end(),
+                       [&](std::uint32_t s) { return region[s] == region[b]; });
+      if (same == out.index.end()) {
+        out.index.push_back(b);
+      } else if ((centroid[b] - centroid[a]).squaredNorm() <
+                 (centroid[*same] - centroid[a]).squaredNorm()) {
+        *same = b;
+      }
+    };
+    for (std::uint32_t e = cells.begin[a]; e < cells.begin[a + 1] && fragment[a] != 0; ++e) {
+      const std::uint32_t b = cells.index[e];
+      if (fragment[b] == 0) {
+        side(b);
+        continue;
+      }
+      for (std::uint32_t f = next.begin[b]; f < next.begin[b + 1]; ++f) side(next.index[f]);
+    }
+    out.begin[a + 1] = static_cast<std::uint32_t>(out.index.size());
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<std::uint32_t> segment_cells(const RawCloud& cloud, const RowPoints& points,
@@ -124,11 +177,14 @@ std::vector<std::uint32_t> segment_cells(const RawCloud& cloud, const RowPoints&
     }
     stats.fragment_cells += fragment[c];
   }
-  // Stage 2: regions joined across their boundaries, between neighbouring cells and between the
-  // cells on either side of a fragment.
+  // Stage 2: regions joined across their boundaries, between neighbouring cells and across
+  // fragments: a crease leaves up to two fragment cells across it (each window reaches one cell
+  // beyond its own), so each fragment compares the nearest cell of every region within two
+  // steps of it through fragments.
   UnionFind joined(n);
   for (std::uint32_t c = 0; c < n; ++c) joined.join(c, region[c]);
   const auto test = [&](std::uint32_t a, std::uint32_t b) {
+    if (joined.find(a) == joined.find(b)) return;  // already one segment: nothing to learn
     ++stats.boundary_pairs;
     const double reach = (own[a].centroid - own[b].centroid).norm();
     const double slack = config.smoothness * std::max(cells.size[a], cells.size[b]);
@@ -136,28 +192,19 @@ std::vector<std::uint32_t> segment_cells(const RawCloud& cloud, const RowPoints&
     ++stats.joined_pairs;
     joined.join(a, b);
   };
-  std::vector<std::uint32_t> sides;  // per fragment: one neighbouring cell per region
+  const FragmentSides sides = fragment_sides(cells, region, fragment);
   for (std::uint32_t a = 0; a < n; ++a) {
-    if (fragment[a] == 0) {
-      for (std::uint32_t e = cells.begin[a]; e < cells.begin[a + 1]; ++e) {
-        const std::uint32_t b = cells.index[e];
-        if (b > a && region[b] != region[a] && fragment[b] == 0) test(a, b);
-      }
-      continue;
-    }
-    sides.clear();
-    for (std::uint32_t e = cells.begin[a]; e < cells.begin[a + 1]; ++e) {
+    for (std::uint32_t e = cells.begin[a]; e < cells.begin[a + 1] && fragment[a] == 0; ++e) {
       const std::uint32_t b = cells.index[e];
-      if (fragment[b] != 0) continue;
-      if (std::none_of(sides.begin(), sides.end(),
-                       [&](std::uint32_t s) { return region[s] == region[b]; }))
-        sides.push_back(b);
+      if (b > a && region[b] != region[a] && fragment[b] == 0) test(a, b);
     }
-    for (std::size_t i = 0; i < sides.size(); ++i)
-      for (std::size_t j = i + 1; j < sides.size(); ++j) test(sides[i], sides[j]);
+    for (std::uint32_t i = sides.begin[a]; i < sides.begin[a + 1]; ++i)
+      for (std::uint32_t j = i + 1; j < sides.begin[a + 1]; ++j)
+        test(sides.index[i], sides.index[j]);
   }
   // Each raw point: its cell's segment, or, in a fragment or a cell on a segment boundary, the
-  // segment of the nearest plane among the cell (when not a fragment) and its region neighbours.
+  // segment of the nearest plane among the cell (when not a fragment), its region neighbours and
+  // a fragment's sides.
   std::vector<std::uint8_t> boundary(n, 0);
   for (std::uint32_t a = 0; a < n; ++a) {
     for (std::uint32_t e = cells.begin[a]; e < cells.begin[a + 1] && fragment[a] == 0; ++e) {
@@ -177,15 +224,16 @@ std::vector<std::uint32_t> segment_cells(const RawCloud& cloud, const RowPoints&
     double best = fragment[c] == 0 && own[c].valid
                       ? std::fabs(own[c].normal.dot(p - own[c].centroid))
                       : std::numeric_limits<double>::infinity();
-    for (std::uint32_t e = cells.begin[c]; e < cells.begin[c + 1]; ++e) {
-      const std::uint32_t b = cells.index[e];
-      if (fragment[b] != 0) continue;
+    const auto nearer = [&](std::uint32_t b) {
       const double distance = std::fabs(own[b].normal.dot(p - own[b].centroid));
       if (distance < best) {
         best = distance;
         label[k] = segment[b];
       }
-    }
+    };
+    for (std::uint32_t e = cells.begin[c]; e < cells.begin[c + 1]; ++e)
+      if (fragment[cells.index[e]] == 0) nearer(cells.index[e]);
+    for (std::uint32_t i = sides.begin[c]; i < sides.begin[c + 1]; ++i) nearer(sides.index[i]);
   }
   return label;
 }

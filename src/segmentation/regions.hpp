@@ -11,7 +11,7 @@ namespace signature_slam::segmentation {
 
 struct RegionStats {
   std::size_t fragment_cells = 0;  // cells of regions too small for a plane of their own
-  std::size_t boundary_pairs = 0;  // neighbouring cells of two regions examined
+  std::size_t boundary_pairs = 0;  // cells of two regions not yet joined, examined
   std::size_t joined_pairs = 0;    // of those, connected
 };
 

@@ -7,7 +7,8 @@
 //  2. For each candidate the divergence vector d (divergence.hpp, observation against landmark;
 //     with an offset covariance C, the Gaussian KL is against the landmark's predictive in the
 //     map, N(m_l, S_l + C): where the filter is unsure where the landmark lies relative to the
-//     robot, a displaced cluster costs less) and the combined score  s = sum over enabled k of
+//     robot, a displaced cluster costs less, and W2, a bound in metres, is left out of the gates
+//     and the score) and the combined score  s = sum over enabled k of
 //     weight_k * d_k / max_k : each divergence in units of its threshold, so s <= sum of enabled
 //     weights for every candidate that passes. A pair passes when every enabled d_k <= max_k.
 //  3. Matching: passing pairs are taken in increasing score (ties: cluster index, then landmark
@@ -51,7 +52,9 @@ struct DecisionConfig {
   // switch; the KL is against the landmark widened by the offset covariance the caller gives
   // (the pipeline: the filter's innovation covariance of the pair), or against S_l alone.
   bool use_offset_covariance = true;
-  bool use_gaussian_w2 = true;      // switch
+  // switch; W2 gates only pairs without an offset covariance (the filter's uncertainty judges
+  // where a landmark may lie better than a bound in metres that drift outgrows).
+  bool use_gaussian_w2 = true;
   double max_gaussian_w2 = 0.5;     // m, W2(N_o, N_l); pose error plus a half-seen object's drift
   bool use_exponential_kl = true;   // switch
   double max_exponential_kl = 1.5;  // nats; lambda ratio about 3.9 at the limit

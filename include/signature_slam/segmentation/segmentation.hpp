@@ -15,9 +15,12 @@
 // no normal is blended across a crease; two neighbouring cells of different regions join by
 // LCCP's criteria (Stein et al., CVPR 2014): convex, (n_a - n_b) . (x_a - x_b) > 0 and not along
 // the planes' intersection line (the sanity criterion), or within the concavity tolerance, and
-// without a step.
+// without a step. Cells without a plane of their own (fragments: along a crease every window
+// blends both faces) are crossed: each fragment compares the nearest cell of every region within
+// two steps of it through fragments, since a crease leaves up to two fragment cells across it.
 // Points. A region of fewer than 3 cells has no plane: its raw points go to the nearest plane
-// of a neighbouring cell; so do those of a cell on a segment boundary (its own plane competing).
+// of a neighbouring cell or of those two-step cells; so do those of a cell on a segment boundary
+// (its own plane competing).
 // A row takes the segment of most of its raw points (ties: the segment found first).
 #pragma once
 
@@ -58,7 +61,7 @@ struct SegmentationStats {
   std::size_t cells = 0;           // cells (voxels or their subdivisions)
   std::size_t fine_voxels = 0;     // voxels subdivided
   std::size_t fragment_cells = 0;  // cells of regions too small for a plane of their own
-  std::size_t boundary_pairs = 0;  // neighbouring cells of different smooth regions examined
+  std::size_t boundary_pairs = 0;  // cells of two smooth regions not yet joined, examined
   std::size_t joined_pairs = 0;    // of those, connected (stage 2)
   double ms = 0.0;                 // ms, the whole segment() call
 };

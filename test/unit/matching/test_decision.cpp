@@ -141,6 +141,38 @@ TEST(Decision, TheOffsetCovarianceWidensTheLandmarkInTheGaussianKl) {
   EXPECT_TRUE(layer.process({moved}, 2)[0].is_new);
 }
 
+// With the offset covariance the location is judged against the filter's uncertainty, and W2, a
+// bound in metres, gates only pairs without it (docs/model.md section 6). A cluster 0.6 m from a
+// landmark of spread (5 cm)^2 I, same shape, colour and angles, W2 = 0.6 m > 0.5 m:
+//   with C = (20 cm)^2 I, S = 0.0425 I: KL = 1/2 [3 (0.0025 / 0.0425) - 3 + 3 ln 17 + 0.36 /
+//   0.0425] = 1/2 [0.17647 - 3 + 8.49964 + 8.47059] = 7.07335 nats: the same landmark, score
+//   7.07335 / 25 = 0.28293 (no W2 term);
+//   without C (switch off, or no function): W2 0.6 m and KL 72 nats: a new landmark.
+TEST(Decision, WithTheOffsetCovarianceW2GatesNothing) {
+  const ClusterSummary moved = cluster(kPlace + Eigen::Vector3d(0, 0.6, 0), kYellow);
+  const OffsetCovariance offset = [](std::size_t, const Landmark&) {
+    return Eigen::Matrix3d(0.04 * Eigen::Matrix3d::Identity());
+  };
+  for (const bool use : {false, true}) {
+    MapStore map;
+    DecisionConfig cfg;
+    cfg.use_offset_covariance = use;
+    DecisionLayer layer(cfg, map);
+    layer.process({cluster(kPlace, kYellow)}, 1, offset);
+    const ClusterDecision d = layer.match({moved}, offset)[0];
+    EXPECT_EQ(d.is_new, !use);
+    EXPECT_NEAR(d.divergences.gaussian_w2, 0.6, 1e-6);
+    EXPECT_NEAR(d.divergences.gaussian_kl, use ? 7.07335 : 72.0, 1e-3);
+    if (use) {
+      EXPECT_NEAR(d.score, 0.28293, 1e-4);
+    }
+  }
+  MapStore map;
+  DecisionLayer layer(DecisionConfig{}, map);
+  layer.process({cluster(kPlace, kYellow)}, 1);
+  EXPECT_TRUE(layer.match({moved})[0].is_new);
+}
+
 // A cluster that passes against no landmark is new, even when another cluster took the landmark
 // it was compared with.
 TEST(Decision, AClusterFailingEveryThresholdIsNewNotAbsorbed) {

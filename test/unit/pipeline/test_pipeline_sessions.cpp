@@ -141,7 +141,10 @@ TEST(PipelineSessions, ASecondSessionElsewhereFindsItselfInTheMapFirst) {
       found_at = i;
       const Eigen::Isometry3d placed = placed_by_map(5, truth_in_map(sequence[i].T_map_base, 5));
       const Eigen::Vector3d error = r.T_map_base.translation() - placed.translation();
-      EXPECT_LT(error.norm(), 0.10) << r.relocalization.message;
+      // Within twice the precision gate, as at the defaults (a 0.05 m gate for the 0.10 m a pose
+      // found must reach at 640x480), here the widened one.
+      EXPECT_LT(error.norm(), 2.0 * config().relocalization.max_position_std)
+          << r.relocalization.message;
       EXPECT_GE(r.relocalization.matches.size(), 3u);
       // An honest covariance: the error is within 3 standard deviations on each axis.
       const Eigen::MatrixXd P = pose_covariance_map_axes(pipeline.filter());

@@ -38,16 +38,8 @@ SceneObject cylinder(std::uint32_t id, const Eigen::Vector3d& centre, double rad
   return o;
 }
 
-// A room with `objects` on its floor, seen by a Kinect 0.6 m above the floor at the origin,
-// looking along +x and pitched down by 35 degrees (a table-top view, objects 0.8-1 m away).
-RawCloud render(const std::vector<SceneObject>& objects, bool organised = true, double height = 0.6,
-                std::uint64_t seed = 3) {
-  Scene scene({150, 120, 90}, {205, 200, 185}, {235, 235, 235});
-  scene.add_room(Eigen::AlignedBox3d(Eigen::Vector3d(-3, -3, 0), Eigen::Vector3d(3, 3, 3)));
-  for (const SceneObject& o : objects) scene.add_object(o);
-  SimulatorConfig cfg;
-  const DepthCamera camera(cfg);
-  const double tilt = 35.0 * M_PI / 180.0;
+// A Kinect `height` above the floor at the origin, looking along +x, pitched down by `tilt`.
+Eigen::Isometry3d camera_pose(double height, double tilt) {
   const Eigen::Vector3d forward(std::cos(tilt), 0.0, -std::sin(tilt));
   const Eigen::Vector3d right(0.0, -1.0, 0.0);
   Eigen::Isometry3d T_map_camera = Eigen::Isometry3d::Identity();
@@ -55,8 +47,20 @@ RawCloud render(const std::vector<SceneObject>& objects, bool organised = true, 
   T_map_camera.linear().col(1) = forward.cross(right);
   T_map_camera.linear().col(2) = forward;
   T_map_camera.translation() = Eigen::Vector3d(0.0, 0.0, height);
+  return T_map_camera;
+}
+
+// A room with `objects` on its floor, seen from camera_pose(height, tilt) (by default a table-top
+// view, objects 0.8-1 m away).
+RawCloud render(const std::vector<SceneObject>& objects, bool organised = true, double height = 0.6,
+                std::uint64_t seed = 3, double tilt = 35.0 * M_PI / 180.0) {
+  Scene scene({150, 120, 90}, {205, 200, 185}, {235, 235, 235});
+  scene.add_room(Eigen::AlignedBox3d(Eigen::Vector3d(-3, -3, 0), Eigen::Vector3d(3, 3, 3)));
+  for (const SceneObject& o : objects) scene.add_object(o);
+  SimulatorConfig cfg;
+  const DepthCamera camera(cfg);
   Rng rng(seed);
-  RawCloud cloud = camera.render(scene, T_map_camera, rng);
+  RawCloud cloud = camera.render(scene, camera_pose(height, tilt), rng);
   if (!organised) {
     cloud.height = 1;
     cloud.width = static_cast<std::uint32_t>(cloud.size());
@@ -146,6 +150,49 @@ TEST(Segmentation, UnorganisedCloudsToo) {
   for (const auto& objects : touching_scenes()) {
     const Segmented s = segment(render(objects, false));
     expect_objects_apart(s, objects);
+  }
+}
+
+// A robot's view of the room (the simulator's Kinect, 0.5 m up, pitched down 0.1 rad): 2.4 m away
+// every cell is a whole voxel and the top of a cylinder, 0.14 m below the camera, is seen at a
+// grazing angle; every window along its rim blends the two faces into a strip of fragments two
+// cells wide. The top still joins the side across it (convex): most of the top's rows (their raw
+// points at its height) lie in the segment of most of the side's, and the box beside it stays
+// apart (each seed a different noise draw).
+TEST(Segmentation, FacesJoinAcrossAStripOfFragmentsFarAway) {
+  const double top = 0.36;
+  const std::vector<SceneObject> objects = {
+      cylinder(1, {2.34, 0.57, 0.5 * top}, 0.2, 0.5 * top, kYellow),
+      box(2, {2.3, -0.1, 0.15}, {0.15, 0.25, 0.15}, kRed)};
+  const Eigen::Isometry3d T_map_camera = camera_pose(0.5, 0.1);
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const RawCloud cloud = render(objects, true, 0.5, seed, 0.1);
+    const Segmented s = segment(cloud);
+    EXPECT_GT(s.stats.fragment_cells, 0u);
+    expect_objects_apart(s, objects);
+    std::vector<int> on_top(s.object_of_row.size(), 0), points(s.object_of_row.size(), 0);
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      const std::int32_t row = s.features.point_of_raw[i];
+      if (row < 0) continue;
+      const Eigen::Vector3f p(&cloud.xyz[3 * i]);
+      ++points[static_cast<std::size_t>(row)];
+      on_top[static_cast<std::size_t>(row)] += (T_map_camera * p.cast<double>()).z() > top - 0.005;
+    }
+    std::map<std::int32_t, int> side_rows, top_rows;
+    for (std::size_t r = 0; r < s.object_of_row.size(); ++r) {
+      if (s.object_of_row[r] != 1) continue;
+      ++(2 * on_top[r] > points[r] ? top_rows : side_rows)[s.features.obs.segment[r]];
+    }
+    ASSERT_FALSE(side_rows.empty());
+    const std::int32_t side =
+        std::max_element(side_rows.begin(), side_rows.end(), [](auto& a, auto& b) {
+          return a.second < b.second;
+        })->first;
+    int rows = 0;
+    for (const auto& entry : top_rows) rows += entry.second;
+    EXPECT_GT(rows, 20) << "seed " << seed;
+    EXPECT_GT(2 * top_rows[side], rows) << "seed " << seed << ": " << top_rows[side] << " of "
+                                        << rows << " rows of the top in the side's segment";
   }
 }
 
