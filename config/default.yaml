@@ -19,7 +19,7 @@ sampler:
   ess_fraction: 0.5         # fraction of L; resample when ESS < ess_fraction * L
   threads: 2                # threads over particles; output does not depend on it (on a machine whose cores are busy, 1 can be faster: BENCHMARKS.md, segmentation time)
 decision:
-  search_radius: 0.8           # m, gate: landmarks whose mean is farther from the cluster mean are never candidates
+  search_radius: 0.8           # m, gate: landmarks whose mean is farther from the cluster mean are never candidates, unless the filter's gate reaches farther
   use_gaussian_kl: true        # switch, gate on KL(N_o || N_l)
   max_gaussian_kl: 25.0        # nats, threshold on KL(N_o || N_l)
   use_offset_covariance: true  # switch, KL against the landmark widened by the filter's uncertainty of where it lies relative to the robot

@@ -70,19 +70,19 @@ DecisionConfig predictive_gates(DecisionConfig c) {
   return c;
 }
 
-// Steps 1-2 for cluster i: its candidates (landmark means within the radius), the lowest-score
+// Steps 1-2 for cluster i: its candidates (landmark means within `radius`), the lowest-score
 // pair reported for it, and the pairs that pass every enabled threshold.
 std::vector<Landmark> evaluate(const DecisionLayer& layer, const MapStore& map,
-                               const ClusterSummary& c, std::size_t i,
+                               const ClusterSummary& c, std::size_t i, double radius,
                                const OffsetCovariance& offset, ClusterDecision& out,
                                std::vector<Pair>& pairs) {
   const DecisionConfig& cfg = layer.config();
   const bool widened = cfg.use_offset_covariance && static_cast<bool>(offset);
   const DecisionConfig gates = widened ? predictive_gates(cfg) : cfg;
-  std::vector<Landmark> near = map.query_box(c.mu, cfg.search_radius);
+  std::vector<Landmark> near = map.query_box(c.mu, radius);
   near.erase(std::remove_if(near.begin(), near.end(),
                             [&](const Landmark& lm) {
-                              return (lm.mean.cast<double>() - c.mu).norm() > cfg.search_radius;
+                              return (lm.mean.cast<double>() - c.mu).norm() > radius;
                             }),
              near.end());
   out.candidates = near.size();
@@ -103,7 +103,8 @@ std::vector<Landmark> evaluate(const DecisionLayer& layer, const MapStore& map,
 }  // namespace
 
 std::vector<ClusterDecision> DecisionLayer::match(const std::vector<ClusterSummary>& clusters,
-                                                  const OffsetCovariance& offset) const {
+                                                  const OffsetCovariance& offset,
+                                                  const CandidateReach& reach) const {
   int colour_bins = map_.colour_bins();
   for (std::size_t i = 0; i < clusters.size(); ++i) {
     check_cluster(clusters[i], i, colour_bins);
@@ -113,7 +114,8 @@ std::vector<ClusterDecision> DecisionLayer::match(const std::vector<ClusterSumma
   std::vector<std::vector<Landmark>> candidates(clusters.size());
   std::vector<Pair> pairs;
   for (std::size_t i = 0; i < clusters.size(); ++i) {
-    candidates[i] = evaluate(*this, map_, clusters[i], i, offset, out[i], pairs);
+    const double radius = std::max(config_.search_radius, reach ? reach(i) : 0.0);
+    candidates[i] = evaluate(*this, map_, clusters[i], i, radius, offset, out[i], pairs);
   }
   // Step 3: passing pairs by increasing score; ties by cluster index, then landmark id.
   std::sort(pairs.begin(), pairs.end(), [&](const Pair& x, const Pair& y) {
@@ -148,8 +150,9 @@ std::vector<ClusterDecision> DecisionLayer::match(const std::vector<ClusterSumma
 }
 
 std::vector<ClusterDecision> DecisionLayer::process(const std::vector<ClusterSummary>& clusters,
-                                                    StampNs stamp, const OffsetCovariance& offset) {
-  std::vector<ClusterDecision> out = match(clusters, offset);
+                                                    StampNs stamp, const OffsetCovariance& offset,
+                                                    const CandidateReach& reach) {
+  std::vector<ClusterDecision> out = match(clusters, offset, reach);
   for (std::size_t i = 0; i < clusters.size(); ++i) {
     ClusterDecision& d = out[i];
     if (d.is_new) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -205,8 +206,19 @@ void Pipeline::track(FrameReport& report, const std::vector<ClusterSummary>& map
     }
     return C.value_or(Eigen::Matrix3d::Zero());
   };
-  report.decisions = mode_ == MapMode::kMapping ? decision_.process(mapped, report.stamp_ns, offset)
-                                                : decision_.match(mapped, offset);
+  // Candidates as far as the filter's gate reaches along the largest axis of where the pose puts
+  // each cluster (a landmark at the cluster's mean, uncorrelated with the state): when the pose is
+  // this uncertain a landmark beyond the fixed search radius may still be the one seen.
+  const double gate = std::sqrt(config_.ekf.gate_chi2);
+  const CandidateReach reach = [&](std::size_t i) {
+    const LandmarkMeasurement m = measurement(mapped[i], 0, T_map_camera);
+    const std::optional<Eigen::Matrix3d> C =
+        ekf_.association_covariance(m, mapped[i].mu, Eigen::Matrix3d::Zero());
+    return C ? gate * std::sqrt(largest_variance(*C)) : 0.0;
+  };
+  report.decisions = mode_ == MapMode::kMapping
+                         ? decision_.process(mapped, report.stamp_ns, offset, reach)
+                         : decision_.match(mapped, offset, reach);
   report.ms.decision = watch.ms();
   watch = Stopwatch();
   correct(report, mapped, T_map_camera);  // the matched and new landmarks update the EKF

@@ -3,7 +3,9 @@
 //
 // Per frame:
 //  1. Candidates of cluster i: the landmarks whose mean lies within `search_radius` of the
-//     cluster's mean, fetched by an R*Tree query of the map (never a scan of the whole map).
+//     cluster's mean, or within the caller's reach for it when that is larger (the pipeline: as
+//     far as the filter's gate reaches), fetched by an R*Tree query of the map (never a scan of
+//     the whole map).
 //  2. For each candidate the divergence vector d (divergence.hpp, observation against landmark;
 //     with an offset covariance C, the Gaussian KL is against the landmark's predictive in the
 //     map, N(m_l, S_l + C): where the filter is unsure where the landmark lies relative to the
@@ -42,8 +44,8 @@ namespace signature_slam {
 struct DecisionConfig {
   static constexpr const char* kSection = "decision";
 
-  // m, gate: a landmark whose mean is farther from the cluster mean is never a candidate; wide
-  // enough for a partly seen object's drift plus the pose error before a loop closes.
+  // m, gate: a landmark whose mean is farther from the cluster mean is never a candidate, unless
+  // the caller's reach is farther; wide enough for a partly seen object's drift.
   double search_radius = 0.8;
   // Per-divergence thresholds and their switches (a candidate must pass every enabled one).
   bool use_gaussian_kl = true;  // switch
@@ -116,6 +118,10 @@ struct ClusterDecision {
 /// frame's clusters) and a candidate landmark's mean that the pose and position uncertainty
 /// explain. An empty function: none (the landmark's shape S_l alone).
 using OffsetCovariance = std::function<Eigen::Matrix3d(std::size_t cluster, const Landmark&)>;
+/// How far (m) from cluster i's mean its candidates are looked for at least: the pipeline gives
+/// the reach of the filter's gate along the largest axis of its uncertainty of where the cluster
+/// lies; the candidates are the landmarks within the larger of that and `search_radius`.
+using CandidateReach = std::function<double(std::size_t cluster)>;
 
 class DecisionLayer {
  public:
@@ -127,14 +133,16 @@ class DecisionLayer {
   /// (n_points 0, non-finite values, covariance not PSD, probabilities not summing to 1,
   /// lambda <= 0, or colour bins differing from the map's); the map is then left unchanged.
   std::vector<ClusterDecision> process(const std::vector<ClusterSummary>& clusters, StampNs stamp,
-                                       const OffsetCovariance& offset = {});
+                                       const OffsetCovariance& offset = {},
+                                       const CandidateReach& reach = {});
 
   /// Steps 1-3 alone, the map left unchanged (localisation-only use): each cluster is matched,
   /// absorbed, or unmatched (`is_new` true with `landmark_id` 0: no landmark was made). The
   /// decisions of `process` for the same map and clusters, but for the ids of new landmarks.
   /// Throws as `process` does.
   std::vector<ClusterDecision> match(const std::vector<ClusterSummary>& clusters,
-                                     const OffsetCovariance& offset = {}) const;
+                                     const OffsetCovariance& offset = {},
+                                     const CandidateReach& reach = {}) const;
 
   /// The combined score of a divergence vector under this layer's config.
   double score(const DivergenceVector& d) const;

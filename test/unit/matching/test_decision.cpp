@@ -173,6 +173,31 @@ TEST(Decision, WithTheOffsetCovarianceW2GatesNothing) {
   EXPECT_TRUE(layer.match({moved})[0].is_new);
 }
 
+// Candidates reach as far as the caller says when that is beyond search_radius (the pipeline: the
+// filter's gate along its uncertainty of where the cluster lies). A cluster 1.0 m from its
+// landmark (spread (5 cm)^2 I, same colour and angles), search_radius 0.8 m:
+//   without a reach, or one below the radius: no candidate, a new landmark;
+//   with reach 1.2 m and C = (35 cm)^2 I, S = 0.125 I: KL = 1/2 [3 (0.0025 / 0.125) - 3 +
+//   3 ln 50 + 1 / 0.125] = 1/2 [0.06 - 3 + 11.73607 + 8] = 8.39803 nats: the same landmark.
+TEST(Decision, CandidatesReachAsFarAsTheCallerSays) {
+  const ClusterSummary moved = cluster(kPlace + Eigen::Vector3d(1.0, 0, 0), kYellow);
+  const OffsetCovariance offset = [](std::size_t, const Landmark&) {
+    return Eigen::Matrix3d(0.1225 * Eigen::Matrix3d::Identity());
+  };
+  MapStore map;
+  DecisionLayer layer(DecisionConfig{}, map);
+  const std::uint64_t id = layer.process({cluster(kPlace, kYellow)}, 1)[0].landmark_id;
+  const ClusterDecision alone = layer.match({moved}, offset)[0];
+  EXPECT_TRUE(alone.is_new);
+  EXPECT_EQ(alone.candidates, 0u);
+  EXPECT_EQ(layer.match({moved}, offset, [](std::size_t) { return 0.5; })[0].candidates, 0u);
+  const ClusterDecision far = layer.match({moved}, offset, [](std::size_t) { return 1.2; })[0];
+  EXPECT_EQ(far.candidates, 1u);
+  EXPECT_FALSE(far.is_new);
+  EXPECT_EQ(far.landmark_id, id);
+  EXPECT_NEAR(far.divergences.gaussian_kl, 8.39803, 1e-3);
+}
+
 // A cluster that passes against no landmark is new, even when another cluster took the landmark
 // it was compared with.
 TEST(Decision, AClusterFailingEveryThresholdIsNewNotAbsorbed) {
