@@ -30,14 +30,6 @@ bool decision_passes(const DecisionConfig& c, const DivergenceVector& d) {
          (!c.use_categorical_kl || d.categorical_kl <= c.max_categorical_kl);
 }
 
-double DecisionLayer::score(const DivergenceVector& d) const {
-  return decision_score(config_, d);
-}
-
-bool DecisionLayer::passes(const DivergenceVector& d) const {
-  return decision_passes(config_, d);
-}
-
 namespace {
 
 struct Pair {

@@ -197,8 +197,11 @@ void Pipeline::track(FrameReport& report, const std::vector<ClusterSummary>& map
   // pair would make; a landmark of an earlier session the filter does not know yet counts with
   // its stored mean and map_landmark_std, as it would enter.
   const double s = config_.pipeline.map_landmark_std;
+  std::vector<LandmarkMeasurement> measured;  // each cluster as a measurement, once
+  for (const ClusterSummary& c : mapped) measured.push_back(measurement(c, 0, T_map_camera));
   const OffsetCovariance offset = [&](std::size_t i, const Landmark& landmark) {
-    const LandmarkMeasurement m = measurement(mapped[i], landmark.id, T_map_camera);
+    LandmarkMeasurement m = measured[i];
+    m.landmark_id = landmark.id;
     std::optional<Eigen::Matrix3d> C = ekf_.association_covariance(m);
     if (!C && !ekf_.knows_landmark(landmark.id)) {
       C = ekf_.association_covariance(m, landmark.mean.cast<double>(),
@@ -211,9 +214,8 @@ void Pipeline::track(FrameReport& report, const std::vector<ClusterSummary>& map
   // this uncertain a landmark beyond the fixed search radius may still be the one seen.
   const double gate = std::sqrt(config_.ekf.gate_chi2);
   const CandidateReach reach = [&](std::size_t i) {
-    const LandmarkMeasurement m = measurement(mapped[i], 0, T_map_camera);
     const std::optional<Eigen::Matrix3d> C =
-        ekf_.association_covariance(m, mapped[i].mu, Eigen::Matrix3d::Zero());
+        ekf_.association_covariance(measured[i], mapped[i].mu, Eigen::Matrix3d::Zero());
     return C ? gate * std::sqrt(largest_variance(*C)) : 0.0;
   };
   report.decisions = mode_ == MapMode::kMapping

@@ -144,11 +144,6 @@ class DecisionLayer {
                                      const OffsetCovariance& offset = {},
                                      const CandidateReach& reach = {}) const;
 
-  /// The combined score of a divergence vector under this layer's config.
-  double score(const DivergenceVector& d) const;
-  /// Whether a divergence vector passes every enabled threshold.
-  bool passes(const DivergenceVector& d) const;
-
   const DecisionConfig& config() const { return config_; }
 
  private:

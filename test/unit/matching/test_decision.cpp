@@ -221,8 +221,8 @@ TEST(Decision, BestScoringCandidateWins) {
   const auto result = layer.process({cluster(kPlace + Eigen::Vector3d(0.08, 0, 0), kYellow)}, 2);
   EXPECT_EQ(result[0].landmark_id, made[1].landmark_id);  // 4 cm from the second, 8 from the first
   EXPECT_EQ(result[0].candidates, 2u);
-  EXPECT_NEAR(result[0].score, layer.score(result[0].divergences), 1e-12);
-  EXPECT_TRUE(layer.passes(result[0].divergences));
+  EXPECT_NEAR(result[0].score, decision_score(layer.config(), result[0].divergences), 1e-12);
+  EXPECT_TRUE(decision_passes(layer.config(), result[0].divergences));
 }
 
 TEST(Decision, CandidatesAreTheLandmarksWithinTheRadius) {
