@@ -37,6 +37,13 @@ WRONG_M = 0.5
 
 
 SIZE = {}  # --size WxH: the camera resolution of every session
+KEEP_BAGS = []  # --keep-bags: [True] keeps each bag after its runs (they are made again otherwise)
+
+
+def discard(bag):
+    """A bag is deleted once its runs are done (640x480 bags take about 11 MB a frame)."""
+    if not KEEP_BAGS and os.path.exists(bag):
+        os.remove(bag)
 
 
 def simulate(name, seed, sim, work, quick, extra=()):
@@ -156,6 +163,7 @@ def second_session(k, phase, first, work, quick):
                      "localized_frames": summary["localized_frames"], "frames": summary["frames"]}
         if mode == "mapping":
             row[mode]["landmarks"] = landmark_count(os.path.join(work, f"{tag}.db"))
+    discard(bag)
     return row
 
 
@@ -163,6 +171,7 @@ def other_room(first, work, quick):
     bag, _ = simulate("other_room", OTHER["seed"], OTHER["simulator"], work, quick,
                       ["--start-phase", "0.25", "--start-time", "100"])
     summary, _, frames = process(bag, work, "other_room", ["--load-map", first["db"]])
+    discard(bag)
     return {"frames": summary["frames"], "seconds": (frames[-1]["stamp"] - frames[0]["stamp"]),
             "relocalizations": summary["relocalizations"]}
 
@@ -227,7 +236,11 @@ def main():
                         help="reuse the first session's map and trajectory from an earlier run")
     parser.add_argument("--phases", type=int, default=len(PHASES), help="run the first N phases only")
     parser.add_argument("--size", help="camera resolution WxH (default: the simulator's 640x480)")
+    parser.add_argument("--keep-bags", action="store_true",
+                        help="keep the simulated bags (about 14 GB at 640x480) for another run")
     args = parser.parse_args()
+    if args.keep_bags:
+        KEEP_BAGS.append(True)
     if args.size:
         width, height = map(int, args.size.split("x"))
         SIZE.update(width=width, height=height)
@@ -239,6 +252,7 @@ def main():
     files = {"est.txt": os.path.join(args.work, "first.est.txt")}
     if not (args.keep_first and os.path.exists(db) and os.path.exists(files["est.txt"])):
         _, files, _ = process(bag, args.work, "first", ["--map", db])
+    discard(bag)
     truth = bench.read_tum(gt)
     first = {"db": db, "gt": gt, "est": files["est.txt"], "landmarks": landmark_count(db),
              "ate": bench.evaluate(gt, files["est.txt"])["ate"]["rmse"],

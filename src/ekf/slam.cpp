@@ -123,20 +123,22 @@ void EkfSlam::reset_pose(const Eigen::Isometry3d& T_map_base, const Eigen::Matri
   P_.topLeftCorner(pose_dim_, pose_dim_) = 0.5 * (covariance + covariance.transpose());
 }
 
+const EkfSlam::Estimate& EkfSlam::dormant(std::uint64_t id) const {
+  const auto it = dormant_.find(id);
+  if (it == dormant_.end()) {
+    throw std::out_of_range("EkfSlam: landmark " + std::to_string(id) + " is not known");
+  }
+  return it->second;
+}
+
 Eigen::Vector3d EkfSlam::landmark_position(std::uint64_t id) const {
   const auto it = slots_.find(id);
-  if (it == slots_.end()) {
-    throw std::out_of_range("EkfSlam: landmark " + std::to_string(id) + " is not in the state");
-  }
-  return positions_[it->second];
+  return it != slots_.end() ? positions_[it->second] : dormant(id).position;
 }
 
 Eigen::Matrix3d EkfSlam::landmark_covariance(std::uint64_t id) const {
   const auto it = slots_.find(id);
-  if (it == slots_.end()) {
-    throw std::out_of_range("EkfSlam: landmark " + std::to_string(id) + " is not in the state");
-  }
-  return physical_covariance(it->second);
+  return it != slots_.end() ? physical_covariance(it->second) : dormant(id).covariance;
 }
 
 Eigen::Matrix3d EkfSlam::physical_covariance(std::size_t slot) const {

@@ -264,12 +264,20 @@ void Pipeline::correct(FrameReport& report, const std::vector<ClusterSummary>& m
       report.outcomes[index[add][k]] = results[add].outcomes[k];
     }
   }
-  // The map keeps the filter's estimate of each landmark's position (in mapping mode).
+  // The map keeps the filter's estimate of each landmark's position (in mapping mode): every
+  // landmark in the state, as an update moves the unseen ones too through their correlation with
+  // the pose (a loop closed corrects the whole loop), and the candidates are searched in the map;
+  // and the landmarks evicted in this frame, with the estimate they left the state with.
   if (mode_ == MapMode::kLocalization) return;
-  for (const MeasurementOutcome& outcome : report.outcomes) {
-    if (!ekf_.has_landmark(outcome.landmark_id)) continue;
-    Landmark landmark = map_.get(outcome.landmark_id);
-    landmark.mean = ekf_.landmark_position(outcome.landmark_id).cast<float>();
+  std::vector<std::uint64_t> ids = ekf_.landmark_ids();
+  for (const EkfFrameResult& result : results) {
+    ids.insert(ids.end(), result.evicted.begin(), result.evicted.end());
+  }
+  for (const std::uint64_t id : ids) {
+    Landmark landmark = map_.get(id);
+    const Eigen::Vector3f mean = ekf_.landmark_position(id).cast<float>();
+    if (landmark.mean == mean) continue;
+    landmark.mean = mean;
     map_.update(landmark);
   }
 }

@@ -176,8 +176,9 @@ class EkfSlam {
   Eigen::Index state_dimension() const { return dim_; }
   std::vector<std::uint64_t> landmark_ids() const { return slot_ids_; }
   bool has_landmark(std::uint64_t id) const { return slots_.count(id) > 0; }
-  /// A landmark's position (m, map frame) and the marginal covariance of that position (m^2).
-  /// Throw std::out_of_range for an id not in the state.
+  /// A landmark's position (m, map frame) and the marginal covariance of that position (m^2); for
+  /// a dormant one, the estimate it left the state with (or was given). Throw std::out_of_range
+  /// for an id the filter does not know.
   Eigen::Vector3d landmark_position(std::uint64_t id) const;
   Eigen::Matrix3d landmark_covariance(std::uint64_t id) const;
   const EkfCounters& counters() const { return counters_; }
@@ -223,6 +224,8 @@ class EkfSlam {
   MeasurementOutcome reenter(const LandmarkMeasurement& m, StampNs stamp, EkfFrameResult& result);
   bool make_room(StampNs stamp, EkfFrameResult& result);
   void insert_estimate(std::uint64_t id, const Estimate& e, StampNs stamp);
+  /// The stored estimate of dormant `id`; throws std::out_of_range for an id not dormant.
+  const Estimate& dormant(std::uint64_t id) const;
   void insert_prepared(std::uint64_t id, const Prepared& p, StampNs stamp);
   void evict_slot(std::size_t slot, EkfFrameResult& result);
   void evict_stale(StampNs stamp, EkfFrameResult& result);

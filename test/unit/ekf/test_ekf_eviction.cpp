@@ -39,6 +39,39 @@ TEST(EkfSlam, LongUnseenLandmarksLeaveAndReEnterByTheSameId) {
   EXPECT_EQ(ekf.counters().reinserted, 1u);
 }
 
+// An evicted landmark keeps the estimate of the frame it left in: the same calls on a filter that
+// keeps it in the state give its position and marginal covariance after that frame's update.
+// Landmark 1 is seen once more after the start, so that it is correlated with the pose and each
+// update of landmark 2 moves it; it is last seen at 1 s and leaves at 7 s.
+void drive_seeing_landmark_two(EkfSlam& ekf, int last_update) {
+  const Eigen::Isometry3d step(Eigen::Translation3d(0.1, 0.0, 0.0));
+  ekf.add_landmarks(0,
+                    {base_measurement(1, {2.0, 0.5, 0.3}), base_measurement(2, {3.0, -1.0, 0.6})});
+  for (int k = 1; k <= 7; ++k) {
+    ekf.predict(step, k * kSecond);
+    std::vector<LandmarkMeasurement> seen = {base_measurement(2, {2.95 - 0.1 * k, -1.0, 0.6})};
+    if (k == 1) seen.push_back(base_measurement(1, {1.9, 0.5, 0.3}));
+    if (k <= last_update) ekf.update(k * kSecond, seen);
+  }
+}
+
+TEST(EkfSlam, AnEvictedLandmarkKeepsItsEstimateOfTheFrameItLeft) {
+  EkfConfig evicting;
+  evicting.eviction_age_s = 5.5;
+  EkfConfig keeping = evicting;
+  keeping.eviction_age_s = 100.0;
+  EkfSlam a(evicting), b(keeping), before_last(keeping);
+  drive_seeing_landmark_two(a, 7);
+  drive_seeing_landmark_two(b, 7);
+  drive_seeing_landmark_two(before_last, 6);
+  ASSERT_FALSE(a.has_landmark(1));
+  ASSERT_TRUE(b.has_landmark(1));
+  EXPECT_TRUE(a.landmark_position(1).isApprox(b.landmark_position(1), 1e-12));
+  EXPECT_TRUE(a.landmark_covariance(1).isApprox(b.landmark_covariance(1), 1e-12));
+  // The last update moved it, so this is not the estimate of an earlier frame.
+  EXPECT_GT((before_last.landmark_position(1) - a.landmark_position(1)).norm(), 1e-6);
+}
+
 // The robot stands at the origin; odometry claims it drove 1 m along x. A landmark seen before
 // the drift re-enters from its stored estimate (evicted, or of an earlier session) and pulls the
 // pose back: with prior variance Pl, pose variance Pp and noise R on x, the pose moves back by

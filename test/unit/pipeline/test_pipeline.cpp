@@ -95,6 +95,28 @@ TEST(Pipeline, ReportsAreConsistentAndThePoseFollowsTheTruth) {
   }
 }
 
+// An update moves every landmark correlated with the pose, seen in that frame or not (a closed
+// loop corrects the whole loop); the map, where the next frame's candidates are searched, must
+// hold the filter's estimate of each one after every frame.
+TEST(Pipeline, TheMapHoldsTheFiltersEstimateOfEveryLandmarkInTheState) {
+  Pipeline pipeline(config(), mounting());
+  std::map<std::uint64_t, Eigen::Vector3d> before;
+  std::size_t unseen_moved = 0;
+  for (const SimulatedFrame& f : frames(40, kObjectsInView)) {
+    const FrameReport r = pipeline.process(f.cloud, f.T_odom_base);
+    std::set<std::uint64_t> seen;
+    for (const MeasurementOutcome& o : r.outcomes) seen.insert(o.landmark_id);
+    for (const std::uint64_t id : pipeline.filter().landmark_ids()) {
+      const Eigen::Vector3d now = pipeline.filter().landmark_position(id);
+      EXPECT_EQ(pipeline.map().get(id).mean, now.cast<float>()) << "landmark " << id;
+      const auto it = before.find(id);
+      if (it != before.end() && seen.count(id) == 0 && it->second != now) ++unseen_moved;
+      before[id] = now;
+    }
+  }
+  EXPECT_GT(unseen_moved, 0u);  // the sequence moved landmarks that were not seen
+}
+
 // The largest std of a covariance, from its eigenvalues.
 double largest_std(const Eigen::Matrix3d& sigma) {
   return std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(sigma).eigenvalues().maxCoeff());
