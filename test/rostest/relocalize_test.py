@@ -9,7 +9,6 @@ origin is the first session's start pose)."""
 import math
 import os
 import subprocess
-import tempfile
 import unittest
 
 import numpy
@@ -21,7 +20,7 @@ from geometry_msgs.msg import PoseWithCovarianceStamped
 from sensor_msgs.msg import PointCloud2
 from tf2_msgs.msg import TFMessage
 
-from rostest_helpers import CLOUD_TOPIC, PKG, run, wait_for
+from rostest_helpers import CLOUD_TOPIC, PKG, run, temporary_folder, wait_for
 
 SIMULATOR = """simulator:
   layout: one_room
@@ -55,7 +54,7 @@ class RelocalizeTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("relocalize_test")
-        cls.tmp = tempfile.mkdtemp(prefix="signature_slam_relocalize_")
+        cls.tmp = temporary_folder("signature_slam_relocalize_")
         config = os.path.join(cls.tmp, "simulator.yaml")
         with open(config, "w") as f:
             f.write(SIMULATOR)

@@ -1,7 +1,9 @@
 """What the rostest scripts share: rosrun of the package's tools, waiting on a condition, the
 shared data folder, and feeding a bag to the node one frame at a time."""
+import atexit
 import json
 import os
+import shutil
 import subprocess
 import tempfile
 
@@ -37,10 +39,18 @@ def data_dir():
     return os.path.join(os.path.dirname(repo), "shared", "data")
 
 
+def temporary_folder(prefix):
+    """A new temporary folder, removed with its contents when the test process exits (its bags
+    take up to gigabytes)."""
+    tmp = tempfile.mkdtemp(prefix=prefix)
+    atexit.register(shutil.rmtree, tmp, True)
+    return tmp
+
+
 def simulated_bag(prefix, simulator_yaml, *options):
     """A bag of simulate_bag with the given 'simulator' section, in a new temporary folder;
     returns (folder, bag)."""
-    tmp = tempfile.mkdtemp(prefix=prefix)
+    tmp = temporary_folder(prefix)
     config = os.path.join(tmp, "simulator.yaml")
     with open(config, "w") as f:
         f.write(simulator_yaml)
@@ -53,7 +63,7 @@ def simulated_bag(prefix, simulator_yaml, *options):
 def kinect_bag(prefix):
     """A bag of the real kinect_sequence frames (make_bag), in a new temporary folder; returns
     (folder, bag)."""
-    tmp = tempfile.mkdtemp(prefix=prefix)
+    tmp = temporary_folder(prefix)
     bag = os.path.join(tmp, "kinect.bag")
     made = run("make_bag", "--pcd-dir", os.path.join(data_dir(), "kinect_sequence"),
                "--prefix", "frame_", "--out", bag)

@@ -4,6 +4,7 @@
 there; results of a sound run pass."""
 import copy
 import os
+import shutil
 import sys
 import tempfile
 import unittest
@@ -29,6 +30,7 @@ def sound_results():
 class BenchmarkCheck(unittest.TestCase):
     def setUp(self):
         self.docs = tempfile.mkdtemp()
+        self.addCleanup(shutil.rmtree, self.docs, True)
         for name in benchmark.SEQUENCES:
             for kind in ("top", "landmarks", "ms", "bytes"):
                 with open(os.path.join(self.docs, f"{name}_{kind}.png"), "wb") as f:
