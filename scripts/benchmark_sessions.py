@@ -247,12 +247,13 @@ def main():
     os.makedirs(args.work, exist_ok=True)
     load = os.getloadavg()[0]
     started = time.time()
-    bag, gt = simulate("first", FIRST["seed"], FIRST["simulator"], args.work, args.quick)
     db = os.path.join(args.work, "first.db")
     files = {"est.txt": os.path.join(args.work, "first.est.txt")}
-    if not (args.keep_first and os.path.exists(db) and os.path.exists(files["est.txt"])):
+    gt = os.path.join(args.work, "first.groundtruth.txt")
+    if not (args.keep_first and all(os.path.exists(p) for p in (db, files["est.txt"], gt))):
+        bag, gt = simulate("first", FIRST["seed"], FIRST["simulator"], args.work, args.quick)
         _, files, _ = process(bag, args.work, "first", ["--map", db])
-    discard(bag)
+        discard(bag)
     truth = bench.read_tum(gt)
     first = {"db": db, "gt": gt, "est": files["est.txt"], "landmarks": landmark_count(db),
              "ate": bench.evaluate(gt, files["est.txt"])["ate"]["rmse"],
