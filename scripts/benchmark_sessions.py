@@ -37,7 +37,7 @@ WRONG_M = 0.5
 
 
 SIZE = {}  # --size WxH: the camera resolution of every session
-KEEP_BAGS = []  # --keep-bags: [True] keeps each bag after its runs (they are made again otherwise)
+KEEP_BAGS = False  # --keep-bags: each bag is kept after its runs (else made again when needed)
 
 
 def discard(bag):
@@ -239,8 +239,8 @@ def main():
     parser.add_argument("--keep-bags", action="store_true",
                         help="keep the simulated bags (about 14 GB at 640x480) for another run")
     args = parser.parse_args()
-    if args.keep_bags:
-        KEEP_BAGS.append(True)
+    global KEEP_BAGS
+    KEEP_BAGS = args.keep_bags
     if args.size:
         width, height = map(int, args.size.split("x"))
         SIZE.update(width=width, height=height)
@@ -251,7 +251,7 @@ def main():
     files = {"est.txt": os.path.join(args.work, "first.est.txt")}
     gt = os.path.join(args.work, "first.groundtruth.txt")
     if not (args.keep_first and all(os.path.exists(p) for p in (db, files["est.txt"], gt))):
-        bag, gt = simulate("first", FIRST["seed"], FIRST["simulator"], args.work, args.quick)
+        bag, _ = simulate("first", FIRST["seed"], FIRST["simulator"], args.work, args.quick)
         _, files, _ = process(bag, args.work, "first", ["--map", db])
         discard(bag)
     truth = bench.read_tum(gt)
