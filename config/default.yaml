@@ -36,6 +36,8 @@ decision:
   weight_exponential_kl: 0.5   # dimensionless >= 0, score weight of KL(Exp) / max_exponential_kl
   weight_exponential_h2: 0.5   # dimensionless >= 0, score weight of H^2 / max_exponential_h2
   weight_categorical_kl: 1.0   # dimensionless >= 0, score weight of KL(Cat) / max_categorical_kl
+  use_continuation: true       # switch, a cluster continuing a mixture component is a part of that component's landmark (docs/model.md section 6, step 3)
+  part_angle_gates: false      # switch, parts (a second piece of a landmark another cluster took, a continued component) must pass the angle gates too; false judges them on place and colour
   merge_decay: 0.9             # dimensionless in (0, 1], factor on a landmark's weight at each merge
   covariance_floor: 1.0e-8     # m^2, floor on covariance eigenvalues in the Gaussian divergences
 ekf:

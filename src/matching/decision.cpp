@@ -37,6 +37,7 @@ struct Pair {
   double score;
   std::size_t cluster;
   std::size_t candidate;  // index into that cluster's candidate list
+  bool passes;            // every enabled gate
 };
 
 void check_cluster(const ClusterSummary& c, std::size_t i, int colour_bins) {
@@ -62,15 +63,32 @@ DecisionConfig predictive_gates(DecisionConfig c) {
   return c;
 }
 
+// The gates of a part of an object (a second piece, or a component continued) against the
+// object's landmark: the place and the colour, not the angle signature, which depends on the part
+// of the object in sight (decision.hpp, step 3).
+DecisionConfig part_gates(DecisionConfig c) {
+  c.use_exponential_kl = c.use_exponential_kl && c.part_angle_gates;
+  c.use_exponential_h2 = c.use_exponential_h2 && c.part_angle_gates;
+  return c;
+}
+
+// Whether the Gaussian KL of a pair is against the landmark's predictive (step 2).
+bool widened(const DecisionConfig& c, const OffsetCovariance& offset) {
+  return c.use_offset_covariance && static_cast<bool>(offset);
+}
+
+DecisionConfig pair_gates(const DecisionConfig& c, const OffsetCovariance& offset) {
+  return widened(c, offset) ? predictive_gates(c) : c;
+}
+
 // Steps 1-2 for cluster i: its candidates (landmark means within `radius`), the lowest-score
-// pair reported for it, and the pairs that pass every enabled threshold.
+// pair reported for it, and every pair with whether it passes every enabled threshold.
 std::vector<Landmark> evaluate(const DecisionLayer& layer, const MapStore& map,
                                const ClusterSummary& c, std::size_t i, double radius,
                                const OffsetCovariance& offset, ClusterDecision& out,
                                std::vector<Pair>& pairs) {
   const DecisionConfig& cfg = layer.config();
-  const bool widened = cfg.use_offset_covariance && static_cast<bool>(offset);
-  const DecisionConfig gates = widened ? predictive_gates(cfg) : cfg;
+  const DecisionConfig gates = pair_gates(cfg, offset);
   std::vector<Landmark> near = map.query_box(c.mu, radius);
   near.erase(std::remove_if(near.begin(), near.end(),
                             [&](const Landmark& lm) {
@@ -80,23 +98,60 @@ std::vector<Landmark> evaluate(const DecisionLayer& layer, const MapStore& map,
   out.candidates = near.size();
   for (std::size_t k = 0; k < near.size(); ++k) {
     DivergenceVector d = divergences(view_of(c), near[k].view(), cfg.covariance_floor);
-    if (widened) {
+    if (widened(cfg, offset)) {
       const Eigen::Matrix3d predictive = near[k].view().covariance + offset(i, near[k]);
       d.gaussian_kl =
           gaussian_kl(c.mu, c.sigma, near[k].mean.cast<double>(), predictive, cfg.covariance_floor);
     }
     const double s = decision_score(gates, d);
     if (k == 0 || s < out.score) out = {0, true, d, s, near[k].id, near.size()};
-    if (decision_passes(gates, d)) pairs.push_back({d, s, i, k});
+    pairs.push_back({d, s, i, k, decision_passes(gates, d)});
   }
   return near;
+}
+
+// The lowest-score pair of cluster i (pairs sorted by score) that passes the gates of a part with
+// a landmark `is_whole` accepts; nullptr if there is none.
+template <class IsWhole>
+const Pair* part_pair(const DecisionConfig& config, std::size_t i,
+                      const std::vector<Landmark>& candidates, const std::vector<Pair>& pairs,
+                      const OffsetCovariance& offset, IsWhole&& is_whole) {
+  const DecisionConfig gates = part_gates(pair_gates(config, offset));
+  for (const Pair& p : pairs) {
+    if (p.cluster == i && is_whole(candidates[p.candidate].id) &&
+        decision_passes(gates, p.divergences)) {
+      return &p;
+    }
+  }
+  return nullptr;
+}
+
+struct Part {
+  const Pair* pair;  // nullptr: the cluster is no part of a landmark
+  bool continued;    // the landmark is that of the component the cluster continues
+};
+
+// Cluster i, without a passing pair to a landmark left free, as a part (step 3): its best pair,
+// under the gates of a part, with a landmark another cluster of the frame took, or else with the
+// landmark of the component it continues (`continued`, 0: none).
+Part part_of(const DecisionConfig& config, std::size_t i, const std::vector<Landmark>& candidates,
+             const std::vector<Pair>& pairs, const OffsetCovariance& offset,
+             const std::vector<std::uint64_t>& taken, std::uint64_t continued) {
+  const auto is_taken = [&](std::uint64_t id) {
+    return std::find(taken.begin(), taken.end(), id) != taken.end();
+  };
+  if (const Pair* p = part_pair(config, i, candidates, pairs, offset, is_taken)) return {p, false};
+  if (continued == 0) return {nullptr, false};
+  const auto is_continued = [&](std::uint64_t id) { return id == continued; };
+  return {part_pair(config, i, candidates, pairs, offset, is_continued), true};
 }
 
 }  // namespace
 
 std::vector<ClusterDecision> DecisionLayer::match(const std::vector<ClusterSummary>& clusters,
                                                   const OffsetCovariance& offset,
-                                                  const CandidateReach& reach) const {
+                                                  const CandidateReach& reach,
+                                                  const Continuation& continuation) const {
   int colour_bins = map_.colour_bins();
   for (std::size_t i = 0; i < clusters.size(); ++i) {
     check_cluster(clusters[i], i, colour_bins);
@@ -120,7 +175,7 @@ std::vector<ClusterDecision> DecisionLayer::match(const std::vector<ClusterSumma
   std::vector<const Pair*> absorbing(clusters.size(), nullptr);  // best pair to a taken landmark
   for (const Pair& p : pairs) {
     const Landmark& lm = candidates[p.cluster][p.candidate];
-    if (cluster_taken[p.cluster]) continue;
+    if (!p.passes || cluster_taken[p.cluster]) continue;
     if (std::find(landmarks_taken.begin(), landmarks_taken.end(), lm.id) != landmarks_taken.end()) {
       if (absorbing[p.cluster] == nullptr) absorbing[p.cluster] = &p;
       continue;
@@ -131,20 +186,27 @@ std::vector<ClusterDecision> DecisionLayer::match(const std::vector<ClusterSumma
   }
   for (std::size_t i = 0; i < clusters.size(); ++i) {
     if (cluster_taken[i]) continue;
-    if (const Pair* p = absorbing[i]) {
-      const std::uint64_t id = candidates[i][p->candidate].id;
-      out[i] = {id, false, p->divergences, p->score, id, candidates[i].size(), true};
+    const Part part = absorbing[i] != nullptr
+                          ? Part{absorbing[i], false}
+                          : part_of(config_, i, candidates[i], pairs, offset, landmarks_taken,
+                                    config_.use_continuation && continuation ? continuation(i) : 0);
+    if (part.pair == nullptr) {
+      out[i].is_new = true;
       continue;
     }
-    out[i].is_new = true;
+    const std::uint64_t id = candidates[i][part.pair->candidate].id;
+    out[i] = {
+        id,   false,         part.pair->divergences, part.pair->score, id, candidates[i].size(),
+        true, part.continued};
   }
   return out;
 }
 
 std::vector<ClusterDecision> DecisionLayer::process(const std::vector<ClusterSummary>& clusters,
                                                     StampNs stamp, const OffsetCovariance& offset,
-                                                    const CandidateReach& reach) {
-  std::vector<ClusterDecision> out = match(clusters, offset, reach);
+                                                    const CandidateReach& reach,
+                                                    const Continuation& continuation) {
+  std::vector<ClusterDecision> out = match(clusters, offset, reach, continuation);
   for (std::size_t i = 0; i < clusters.size(); ++i) {
     ClusterDecision& d = out[i];
     if (d.is_new) {

@@ -119,6 +119,7 @@ FrameReport Pipeline::process(const RawCloud& cloud, const Eigen::Isometry3d& T_
   if (tracking) {
     track(report, mapped, T_frame_camera);  // lines 5-12 and the EKF update
   } else {
+    component_landmarks_.clear();            // the frame is placed in the odometry frame
     search(report, mapped, T_frame_camera);  // global relocalisation in the map
     report.ms.decision = watch.ms();
   }
@@ -218,14 +219,35 @@ void Pipeline::track(FrameReport& report, const std::vector<ClusterSummary>& map
         ekf_.association_covariance(measured[i], mapped[i].mu, Eigen::Matrix3d::Zero());
     return C ? gate * std::sqrt(largest_variance(*C)) : 0.0;
   };
+  // The landmark each cluster's mixture component was associated with in the frames before.
+  const Continuation continuation = [&](std::size_t i) {
+    const auto it = component_landmarks_.find(mapped[i].id);
+    return it == component_landmarks_.end() ? std::uint64_t{0} : it->second;
+  };
   report.decisions = mode_ == MapMode::kMapping
-                         ? decision_.process(mapped, report.stamp_ns, offset, reach)
-                         : decision_.match(mapped, offset, reach);
+                         ? decision_.process(mapped, report.stamp_ns, offset, reach, continuation)
+                         : decision_.match(mapped, offset, reach, continuation);
+  remember_components(report, mapped);
   report.ms.decision = watch.ms();
   watch = Stopwatch();
   correct(report, mapped, T_map_camera);  // the matched and new landmarks update the EKF
   watch_for_loss(report);
   report.ms.ekf += watch.ms();
+}
+
+// Each mapped cluster's component keeps the landmark it was matched to, made, or absorbed by, for
+// as long as the sampler keeps the component; the components that ended are forgotten.
+void Pipeline::remember_components(const FrameReport& report,
+                                   const std::vector<ClusterSummary>& mapped) {
+  std::unordered_map<std::uint64_t, std::uint64_t> alive;
+  for (const ClusterSummary& c : report.clusters) {
+    const auto it = component_landmarks_.find(c.id);
+    if (it != component_landmarks_.end()) alive.insert(*it);
+  }
+  for (std::size_t i = 0; i < mapped.size(); ++i) {
+    if (report.decisions[i].landmark_id != 0) alive[mapped[i].id] = report.decisions[i].landmark_id;
+  }
+  component_landmarks_ = std::move(alive);
 }
 
 void Pipeline::correct(FrameReport& report, const std::vector<ClusterSummary>& mapped,

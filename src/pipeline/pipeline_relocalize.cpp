@@ -40,6 +40,7 @@ void Pipeline::set_pose(const Eigen::Isometry3d& T_map_base,
                   pose_error_covariance(ekf_.pose_model(), T_map_base, covariance_map_axes));
   state_ = TrackingState::kTracking;
   failed_frames_ = 0;
+  component_landmarks_.clear();  // the components were placed by the pose replaced
   T_map_odom_ = ekf_.T_map_base() * T_odom_base_.inverse();
 }
 

@@ -18,7 +18,13 @@
 //     gets its best-scoring available candidate and a landmark matches at most one cluster per
 //     frame. A cluster whose passing candidates were all taken by other clusters of the frame is
 //     *absorbed* by its best one: a second piece of an object already matched (the sampler split
-//     it), so it neither changes the landmark nor becomes a new one. A cluster without a passing
+//     it), so it neither changes the landmark nor becomes a new one. A cluster is such a *part*
+//     of landmark L when L is among its candidates and either another cluster of the frame took L
+//     or the cluster continues a mixture component (the caller's continuation: the sampler
+//     carried it over from earlier frames, in which it was associated with L). A part is judged
+//     on place and colour: the pair must pass every gate but the angle signature's, which depends
+//     on which faces and edges of the object are in sight (`part_angle_gates` false). A part is
+//     absorbed by its best such landmark (taken ones first). Any other cluster without a passing
 //     pair becomes a new landmark (ids in cluster order).
 //  4. Update of a matched landmark (a decayed merge of sufficient statistics): the landmark counts
 //     as w_l = merge_decay * weight points with its moments, the cluster as n_points points with
@@ -70,6 +76,11 @@ struct DecisionConfig {
   double weight_exponential_kl = 0.5;  // dimensionless, >= 0
   double weight_exponential_h2 = 0.5;  // dimensionless, >= 0
   double weight_categorical_kl = 1.0;  // dimensionless, >= 0
+  // switch; a cluster continuing a mixture component is a part of that component's landmark
+  // (step 3 above).
+  bool use_continuation = true;
+  // switch; parts must pass the angle gates too (true: a continuation adds nothing to step 3).
+  bool part_angle_gates = false;
   // Signature update of a matched landmark.
   double merge_decay = 0.9;  // dimensionless in (0, 1], factor on the stored weight per match
   // Regularisation of the Gaussian divergences.
@@ -94,6 +105,8 @@ struct DecisionConfig {
     v("weight_exponential_kl", weight_exponential_kl, non_negative());
     v("weight_exponential_h2", weight_exponential_h2, non_negative());
     v("weight_categorical_kl", weight_categorical_kl, non_negative());
+    v("use_continuation", use_continuation);
+    v("part_angle_gates", part_angle_gates);
     v("merge_decay", merge_decay, greater_than(0.0) && at_most(1.0));
     v("covariance_floor", covariance_floor, positive());
   }
@@ -109,9 +122,11 @@ struct ClusterDecision {
   double score = 0.0;  // dimensionless, combined score (see above)
   std::uint64_t compared_id = 0;
   std::size_t candidates = 0;  // landmarks within the search radius
-  // true: passed only against landmarks other clusters of the frame took; `landmark_id` is the
-  // best of them, left unchanged, and the cluster is no measurement for the filter.
+  // true: a part (step 3 above) of a landmark another cluster of the frame took, or (`continued`)
+  // of the landmark of the mixture component it continues; `landmark_id` is that landmark, left
+  // unchanged, and the cluster is no measurement for the filter.
   bool absorbed = false;
+  bool continued = false;  // absorbed as the continuation of a component (see above)
 };
 
 /// The covariance (m^2, map frame) of the offset between a cluster's mean (by index into the
@@ -122,6 +137,9 @@ using OffsetCovariance = std::function<Eigen::Matrix3d(std::size_t cluster, cons
 /// the reach of the filter's gate along the largest axis of its uncertainty of where the cluster
 /// lies; the candidates are the landmarks within the larger of that and `search_radius`.
 using CandidateReach = std::function<double(std::size_t cluster)>;
+/// The landmark that the mixture component of cluster i (ClusterSummary::id, which the sampler
+/// keeps while the component lives) was associated with in earlier frames, or 0 for none.
+using Continuation = std::function<std::uint64_t(std::size_t cluster)>;
 
 class DecisionLayer {
  public:
@@ -134,7 +152,8 @@ class DecisionLayer {
   /// lambda <= 0, or colour bins differing from the map's); the map is then left unchanged.
   std::vector<ClusterDecision> process(const std::vector<ClusterSummary>& clusters, StampNs stamp,
                                        const OffsetCovariance& offset = {},
-                                       const CandidateReach& reach = {});
+                                       const CandidateReach& reach = {},
+                                       const Continuation& continuation = {});
 
   /// Steps 1-3 alone, the map left unchanged (localisation-only use): each cluster is matched,
   /// absorbed, or unmatched (`is_new` true with `landmark_id` 0: no landmark was made). The
@@ -142,7 +161,8 @@ class DecisionLayer {
   /// Throws as `process` does.
   std::vector<ClusterDecision> match(const std::vector<ClusterSummary>& clusters,
                                      const OffsetCovariance& offset = {},
-                                     const CandidateReach& reach = {}) const;
+                                     const CandidateReach& reach = {},
+                                     const Continuation& continuation = {}) const;
 
   const DecisionConfig& config() const { return config_; }
 

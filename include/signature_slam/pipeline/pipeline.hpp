@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "signature_slam/common/config.hpp"
@@ -189,6 +190,7 @@ class Pipeline {
                                   const std::vector<std::size_t>& candidates) const;
   void track(FrameReport& report, const std::vector<ClusterSummary>& mapped,
              const Eigen::Isometry3d& T_map_camera);
+  void remember_components(const FrameReport& report, const std::vector<ClusterSummary>& mapped);
   void correct(FrameReport& report, const std::vector<ClusterSummary>& mapped,
                const Eigen::Isometry3d& T_map_camera);
   void watch_for_loss(FrameReport& report);
@@ -224,6 +226,8 @@ class Pipeline {
   MapMode mode_ = MapMode::kMapping;
   TrackingState state_ = TrackingState::kTracking;
   std::size_t failed_frames_ = 0;  // frames in a row whose associations all failed
+  // The landmark of each mixture component (ClusterSummary::id) while tracking (decision.hpp).
+  std::unordered_map<std::uint64_t, std::uint64_t> component_landmarks_;
   Eigen::Isometry3d T_odom_base_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_map_odom_ = Eigen::Isometry3d::Identity();
   std::size_t frames_ = 0;
