@@ -110,13 +110,16 @@ std::vector<Landmark> evaluate(const DecisionLayer& layer, const MapStore& map,
   return near;
 }
 
-// The lowest-score pair of cluster i (pairs sorted by score) that passes the gates of a part with
-// a landmark `is_whole` accepts; nullptr if there is none.
+bool contains(const std::vector<std::uint64_t>& ids, std::uint64_t id) {
+  return std::find(ids.begin(), ids.end(), id) != ids.end();
+}
+
+// The lowest-score pair of cluster i (pairs sorted by score) that passes `gates` (those of a part)
+// with a landmark `is_whole` accepts; nullptr if there is none.
 template <class IsWhole>
-const Pair* part_pair(const DecisionConfig& config, std::size_t i,
+const Pair* part_pair(const DecisionConfig& gates, std::size_t i,
                       const std::vector<Landmark>& candidates, const std::vector<Pair>& pairs,
-                      const OffsetCovariance& offset, IsWhole&& is_whole) {
-  const DecisionConfig gates = part_gates(pair_gates(config, offset));
+                      IsWhole&& is_whole) {
   for (const Pair& p : pairs) {
     if (p.cluster == i && is_whole(candidates[p.candidate].id) &&
         decision_passes(gates, p.divergences)) {
@@ -134,16 +137,14 @@ struct Part {
 // Cluster i, without a passing pair to a landmark left free, as a part (step 3): its best pair,
 // under the gates of a part, with a landmark another cluster of the frame took, or else with the
 // landmark of the component it continues (`continued`, 0: none).
-Part part_of(const DecisionConfig& config, std::size_t i, const std::vector<Landmark>& candidates,
-             const std::vector<Pair>& pairs, const OffsetCovariance& offset,
-             const std::vector<std::uint64_t>& taken, std::uint64_t continued) {
-  const auto is_taken = [&](std::uint64_t id) {
-    return std::find(taken.begin(), taken.end(), id) != taken.end();
-  };
-  if (const Pair* p = part_pair(config, i, candidates, pairs, offset, is_taken)) return {p, false};
+Part part_of(const DecisionConfig& gates, std::size_t i, const std::vector<Landmark>& candidates,
+             const std::vector<Pair>& pairs, const std::vector<std::uint64_t>& taken,
+             std::uint64_t continued) {
+  const auto is_taken = [&](std::uint64_t id) { return contains(taken, id); };
+  if (const Pair* p = part_pair(gates, i, candidates, pairs, is_taken)) return {p, false};
   if (continued == 0) return {nullptr, false};
   const auto is_continued = [&](std::uint64_t id) { return id == continued; };
-  return {part_pair(config, i, candidates, pairs, offset, is_continued), true};
+  return {part_pair(gates, i, candidates, pairs, is_continued), true};
 }
 
 }  // namespace
@@ -164,7 +165,7 @@ std::vector<ClusterDecision> DecisionLayer::match(const std::vector<ClusterSumma
     const double radius = std::max(config_.search_radius, reach ? reach(i) : 0.0);
     candidates[i] = evaluate(*this, map_, clusters[i], i, radius, offset, out[i], pairs);
   }
-  // Step 3: passing pairs by increasing score; ties by cluster index, then landmark id.
+  // Step 3: pairs by increasing score; ties by cluster index, then landmark id.
   std::sort(pairs.begin(), pairs.end(), [&](const Pair& x, const Pair& y) {
     if (x.score != y.score) return x.score < y.score;
     if (x.cluster != y.cluster) return x.cluster < y.cluster;
@@ -176,7 +177,7 @@ std::vector<ClusterDecision> DecisionLayer::match(const std::vector<ClusterSumma
   for (const Pair& p : pairs) {
     const Landmark& lm = candidates[p.cluster][p.candidate];
     if (!p.passes || cluster_taken[p.cluster]) continue;
-    if (std::find(landmarks_taken.begin(), landmarks_taken.end(), lm.id) != landmarks_taken.end()) {
+    if (contains(landmarks_taken, lm.id)) {
       if (absorbing[p.cluster] == nullptr) absorbing[p.cluster] = &p;
       continue;
     }
@@ -184,11 +185,12 @@ std::vector<ClusterDecision> DecisionLayer::match(const std::vector<ClusterSumma
     landmarks_taken.push_back(lm.id);
     out[p.cluster] = {lm.id, false, p.divergences, p.score, lm.id, candidates[p.cluster].size()};
   }
+  const DecisionConfig gates = part_gates(pair_gates(config_, offset));
   for (std::size_t i = 0; i < clusters.size(); ++i) {
     if (cluster_taken[i]) continue;
     const Part part = absorbing[i] != nullptr
                           ? Part{absorbing[i], false}
-                          : part_of(config_, i, candidates[i], pairs, offset, landmarks_taken,
+                          : part_of(gates, i, candidates[i], pairs, landmarks_taken,
                                     config_.use_continuation && continuation ? continuation(i) : 0);
     if (part.pair == nullptr) {
       out[i].is_new = true;
