@@ -110,21 +110,38 @@ std::vector<Landmark> evaluate(const DecisionLayer& layer, const MapStore& map,
   return near;
 }
 
-bool contains(const std::vector<std::uint64_t>& ids, std::uint64_t id) {
-  return std::find(ids.begin(), ids.end(), id) != ids.end();
+// A landmark taken in step 3 and the cluster that took it.
+struct Take {
+  std::uint64_t landmark;
+  std::size_t cluster;
+};
+
+const Take* find_take(const std::vector<Take>& takes, std::uint64_t landmark) {
+  const auto t = std::find_if(takes.begin(), takes.end(),
+                              [&](const Take& x) { return x.landmark == landmark; });
+  return t == takes.end() ? nullptr : &*t;
 }
 
-// The lowest-score pair of cluster i (pairs sorted by score) that passes `gates` (those of a part)
-// with a landmark `is_whole` accepts; nullptr if there is none.
-template <class IsWhole>
-const Pair* part_pair(const DecisionConfig& gates, std::size_t i,
-                      const std::vector<Landmark>& candidates, const std::vector<Pair>& pairs,
-                      IsWhole&& is_whole) {
-  for (const Pair& p : pairs) {
-    if (p.cluster == i && is_whole(candidates[p.candidate].id) &&
-        decision_passes(gates, p.divergences)) {
-      return &p;
+// Whether divergences `d` of a second piece, the share `share` of its object in view, pass
+// `gates` (those of a part) as a piece does (decision.hpp, step 3): the place by the Gaussian KL
+// gate or the W2 gate, the colour up to max(max_categorical_kl, -ln share).
+bool piece_passes(const DecisionConfig& config, DecisionConfig gates, const DivergenceVector& d,
+                  double share) {
+  if (config.piece_bounds) {
+    if (config.use_gaussian_w2 && d.gaussian_w2 <= config.max_gaussian_w2) {
+      gates.use_gaussian_kl = false;
+      gates.use_gaussian_w2 = false;
     }
+    gates.max_categorical_kl = std::max(gates.max_categorical_kl, -std::log(share));
+  }
+  return decision_passes(gates, d);
+}
+
+// The lowest-score pair of cluster i (pairs sorted by score) that `accepts`; nullptr if none.
+template <class Accepts>
+const Pair* part_pair(std::size_t i, const std::vector<Pair>& pairs, Accepts&& accepts) {
+  for (const Pair& p : pairs) {
+    if (p.cluster == i && accepts(p)) return &p;
   }
   return nullptr;
 }
@@ -134,17 +151,35 @@ struct Part {
   bool continued;    // the landmark is that of the component the cluster continues
 };
 
-// Cluster i, without a passing pair to a landmark left free, as a part (step 3): its best pair,
-// under the gates of a part, with a landmark another cluster of the frame took, or else with the
-// landmark of the component it continues (`continued`, 0: none).
-Part part_of(const DecisionConfig& gates, std::size_t i, const std::vector<Landmark>& candidates,
-             const std::vector<Pair>& pairs, const std::vector<std::uint64_t>& taken,
-             std::uint64_t continued) {
-  const auto is_taken = [&](std::uint64_t id) { return contains(taken, id); };
-  if (const Pair* p = part_pair(gates, i, candidates, pairs, is_taken)) return {p, false};
+// What step 3 knows of a frame when it looks for parts.
+struct FrameParts {
+  const DecisionConfig& config;
+  DecisionConfig gates;  // those of a part
+  const std::vector<ClusterSummary>& clusters;
+  const std::vector<std::vector<Landmark>>& candidates;
+  const std::vector<Pair>& pairs;
+  const std::vector<Take>& takes;
+};
+
+// Cluster i, without a passing pair to a landmark left free, as a part (step 3): its best pair
+// with a landmark another cluster of the frame took, judged as a second piece, or else its best
+// pair, under the gates of a part, with the landmark of the component it continues (`continued`,
+// 0: none).
+Part part_of(const FrameParts& f, std::size_t i, std::uint64_t continued) {
+  const std::vector<Landmark>& near = f.candidates[i];
+  const auto as_piece = [&](const Pair& p) {
+    const Take* t = find_take(f.takes, near[p.candidate].id);
+    if (t == nullptr) return false;
+    const double n = static_cast<double>(f.clusters[i].n_points);
+    const double share = n / (n + static_cast<double>(f.clusters[t->cluster].n_points));
+    return piece_passes(f.config, f.gates, p.divergences, share);
+  };
+  if (const Pair* p = part_pair(i, f.pairs, as_piece)) return {p, false};
   if (continued == 0) return {nullptr, false};
-  const auto is_continued = [&](std::uint64_t id) { return id == continued; };
-  return {part_pair(gates, i, candidates, pairs, is_continued), true};
+  const auto as_continued = [&](const Pair& p) {
+    return near[p.candidate].id == continued && decision_passes(f.gates, p.divergences);
+  };
+  return {part_pair(i, f.pairs, as_continued), true};
 }
 
 }  // namespace
@@ -172,26 +207,27 @@ std::vector<ClusterDecision> DecisionLayer::match(const std::vector<ClusterSumma
     return candidates[x.cluster][x.candidate].id < candidates[y.cluster][y.candidate].id;
   });
   std::vector<bool> cluster_taken(clusters.size(), false);
-  std::vector<std::uint64_t> landmarks_taken;
+  std::vector<Take> takes;
   std::vector<const Pair*> absorbing(clusters.size(), nullptr);  // best pair to a taken landmark
   for (const Pair& p : pairs) {
     const Landmark& lm = candidates[p.cluster][p.candidate];
     if (!p.passes || cluster_taken[p.cluster]) continue;
-    if (contains(landmarks_taken, lm.id)) {
+    if (find_take(takes, lm.id) != nullptr) {
       if (absorbing[p.cluster] == nullptr) absorbing[p.cluster] = &p;
       continue;
     }
     cluster_taken[p.cluster] = true;
-    landmarks_taken.push_back(lm.id);
+    takes.push_back({lm.id, p.cluster});
     out[p.cluster] = {lm.id, false, p.divergences, p.score, lm.id, candidates[p.cluster].size()};
   }
-  const DecisionConfig gates = part_gates(pair_gates(config_, offset));
+  const FrameParts frame{
+      config_, part_gates(pair_gates(config_, offset)), clusters, candidates, pairs, takes};
   for (std::size_t i = 0; i < clusters.size(); ++i) {
     if (cluster_taken[i]) continue;
-    const Part part = absorbing[i] != nullptr
-                          ? Part{absorbing[i], false}
-                          : part_of(gates, i, candidates[i], pairs, landmarks_taken,
-                                    config_.use_continuation && continuation ? continuation(i) : 0);
+    const Part part =
+        absorbing[i] != nullptr
+            ? Part{absorbing[i], false}
+            : part_of(frame, i, config_.use_continuation && continuation ? continuation(i) : 0);
     if (part.pair == nullptr) {
       out[i].is_new = true;
       continue;

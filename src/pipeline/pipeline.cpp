@@ -44,6 +44,16 @@ double largest_variance(const Eigen::Matrix3d& sigma) {
       .maxCoeff();
 }
 
+// The decision layer of the relocaliser's local map (docs/model.md section 11): a second piece
+// that passes only by the bounds of a piece stays a landmark of its own there. The query is
+// matched to the stored map, which may hold such a piece (a far face, a rim) as a landmark of its
+// own from a session that saw it alone; absorbed, its signature is lost to the search.
+Validated<DecisionConfig> query_decision(const Validated<PipelineConfig>& config) {
+  DecisionConfig decision = config->decision;
+  decision.piece_bounds = false;
+  return decision;
+}
+
 MapStore checked(MapStore map) {
   Pipeline::check_map(map);
   return map;
@@ -69,7 +79,7 @@ Pipeline::Pipeline(const Validated<PipelineConfig>& config, const Eigen::Isometr
       ekf_(motion_model(config), T_base_camera),
       relocalizer_(config.section(&PipelineConfig::relocalization),
                    config.section(&PipelineConfig::decision), config->ekf.model()),
-      local_decision_(config.section(&PipelineConfig::decision), local_map_) {
+      local_decision_(query_decision(config), local_map_) {
   if (config_.pipeline.start == "relocalize") start_search();
 }
 

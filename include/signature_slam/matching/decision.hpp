@@ -23,7 +23,12 @@
 //     or the cluster continues a mixture component (the caller's continuation: the sampler
 //     carried it over from earlier frames, in which it was associated with L). A part is judged
 //     on place and colour: the pair must pass every gate but the angle signature's, which depends
-//     on which faces and edges of the object are in sight (`part_angle_gates` false). A part is
+//     on which faces and edges of the object are in sight (`part_angle_gates` false). A second
+//     piece, the share w = n_piece / (n_piece + n_taker) of the object in view, is judged as a
+//     piece (`piece_bounds`): its place passes when the Gaussian KL gate or the W2 gate does (a
+//     far face of a large object lies off the landmark's centre in metres as a half-seen object
+//     does), and its colour when KL(Cat_o || Cat_l) <= max(max_categorical_kl, -ln w) (colours
+//     among the object's: Cat_l >= w Cat_o bin by bin bounds the KL by -ln w). A part is
 //     absorbed by its best such landmark (taken ones first). Any other cluster without a passing
 //     pair becomes a new landmark (ids in cluster order).
 //  4. Update of a matched landmark (a decayed merge of sufficient statistics): the landmark counts
@@ -81,6 +86,9 @@ struct DecisionConfig {
   bool use_continuation = true;
   // switch; parts must pass the angle gates too (true: a continuation adds nothing to step 3).
   bool part_angle_gates = false;
+  // switch; a second piece passes on place by the Gaussian KL or W2 gate, and on colour up to
+  // -ln of its share of the object in view (step 3); false: the gates of a part alone.
+  bool piece_bounds = true;
   // Signature update of a matched landmark.
   double merge_decay = 0.9;  // dimensionless in (0, 1], factor on the stored weight per match
   // Regularisation of the Gaussian divergences.
@@ -107,6 +115,7 @@ struct DecisionConfig {
     v("weight_categorical_kl", weight_categorical_kl, non_negative());
     v("use_continuation", use_continuation);
     v("part_angle_gates", part_angle_gates);
+    v("piece_bounds", piece_bounds);
     v("merge_decay", merge_decay, greater_than(0.0) && at_most(1.0));
     v("covariance_floor", covariance_floor, positive());
   }

@@ -2,7 +2,9 @@
 // cluster whose mixture component was associated with a landmark, or a second piece of a landmark
 // another cluster took, is absorbed by it when only the angle gates reject the pair, and only
 // then: not for another colour, another place, a landmark out of reach, or with the switches set
-// otherwise. The landmark is left unchanged and match() decides as process() does.
+// otherwise. A second piece is judged as a piece: its place in metres (W2) and its colour up to
+// its share of the object in view. The landmark is left unchanged and match() decides as process()
+// does.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -162,6 +164,54 @@ TEST(DecisionContinuation, ASecondPieceOfAnotherColourIsANewLandmark) {
   const auto d = l.layer.process({blue, cluster(kPlace, kYellow, 2.5)}, 2);
   EXPECT_TRUE(d[0].is_new);
   EXPECT_EQ(l.map.size(), 2u);
+}
+
+// The frame's whole view of the object (it takes the landmark) beside a piece of it.
+std::vector<ClusterDecision> beside_the_whole(DecisionConfig config, const ClusterSummary& piece) {
+  Layer l(config);
+  return l.layer.process({piece, cluster(kPlace, kYellow, 2.5)}, 2);
+}
+
+TEST(DecisionContinuation, ASecondPieceOffTheCentreIsJudgedInMetres) {
+  // A face 0.4 m along x of a landmark of spread 5 cm: with equal covariances
+  // KL = 0.5 (0.4 / 0.05)^2 = 32 nats > 25, while W2 = |0.4 m| <= 0.5 m.
+  ClusterSummary face = flat_face();
+  face.mu = kPlace + Eigen::Vector3d(0.4, 0, 0);
+  const auto d = beside_the_whole({}, face);
+  EXPECT_NEAR(d[0].divergences.gaussian_kl, 32.0, 1e-3);
+  EXPECT_NEAR(d[0].divergences.gaussian_w2, 0.4, 1e-6);
+  EXPECT_TRUE(d[0].absorbed);
+  EXPECT_EQ(d[0].landmark_id, d[1].landmark_id);
+  DecisionConfig off;
+  off.piece_bounds = false;
+  EXPECT_TRUE(beside_the_whole(off, face)[0].is_new);
+  // 0.6 m off, beyond W2's bound as well: a new landmark.
+  face.mu = kPlace + Eigen::Vector3d(0.6, 0, 0);
+  EXPECT_TRUE(beside_the_whole({}, face)[0].is_new);
+}
+
+TEST(DecisionContinuation, ASmallPieceMayCarryAFewOfTheObjectsColours) {
+  // 25 points beside the whole's 100: share w = 0.2, colour bound -ln 0.2 = 1.609 nats. The
+  // piece holds 0.5 yellow, 0.34 blue, 0.02 elsewhere; against the landmark's 0.82 / 0.02:
+  // KL = 0.5 ln(0.5 / 0.82) + 0.34 ln(0.34 / 0.02) = 0.7160 nats, over 0.5 and under 1.609.
+  ClusterSummary piece = flat_face();
+  piece.n_points = 25;
+  piece.colour_probs[kYellow] = 0.5;
+  piece.colour_probs[kBlue] = 0.34;
+  const auto d = beside_the_whole({}, piece);
+  EXPECT_NEAR(d[0].divergences.categorical_kl,
+              0.5 * std::log(0.5 / 0.82) + 0.34 * std::log(0.34 / 0.02), 1e-6);
+  EXPECT_TRUE(d[0].absorbed);
+  DecisionConfig off;
+  off.piece_bounds = false;
+  EXPECT_TRUE(beside_the_whole(off, piece)[0].is_new);
+  // As large as the whole (w = 0.5, bound ln 2 = 0.693 nats < 0.716), the same piece is new.
+  ClusterSummary large = piece;
+  large.n_points = 100;
+  EXPECT_TRUE(beside_the_whole({}, large)[0].is_new);
+  // Blue at the share 0.2: KL = 0.82 ln(0.82 / 0.02) + 0.02 ln(0.02 / 0.82) = 2.971 > 1.609.
+  piece.colour_probs = cluster(kPlace, kBlue, 40.0).colour_probs;
+  EXPECT_TRUE(beside_the_whole({}, piece)[0].is_new);
 }
 
 TEST(DecisionContinuation, TheSwitchTurnsItOff) {
