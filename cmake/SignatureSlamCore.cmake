@@ -46,6 +46,7 @@ set(SIGNATURE_SLAM_CORE_SOURCES
   src/matching/map_store.cpp
   src/matching/relocalization.cpp
   src/matching/relocalization_fit.cpp
+  src/pipeline/contact.cpp
   src/pipeline/outline.cpp
   src/pipeline/pipeline.cpp
   src/pipeline/pipeline_relocalize.cpp

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -182,6 +183,48 @@ Part part_of(const FrameParts& f, std::size_t i, std::uint64_t continued) {
   return {part_pair(i, f.pairs, as_continued), true};
 }
 
+constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+
+// Step 3, last: the clusters left new, largest first. Each is a piece of the landmark that a
+// larger one of them becomes when it touches that one and passes against it as a second piece
+// does (the lowest score of those within the search radius); else it becomes a landmark itself.
+// Per cluster: the index of the cluster whose landmark takes it as a piece, or kNone. A piece's
+// decision gets its divergences and score against that cluster.
+std::vector<std::size_t> pieces_of_new(const DecisionConfig& config,
+                                       const std::vector<ClusterSummary>& clusters,
+                                       const Touching& touching,
+                                       std::vector<ClusterDecision>& out) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < clusters.size(); ++i) {
+    if (out[i].is_new) order.push_back(i);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return clusters[a].n_points > clusters[b].n_points;
+  });
+  std::vector<std::size_t> maker(clusters.size(), kNone);
+  std::vector<std::size_t> made;
+  const DecisionConfig gates = part_gates(config);
+  for (const std::size_t i : order) {
+    const double n = static_cast<double>(clusters[i].n_points);
+    for (const std::size_t j : made) {
+      if ((clusters[j].mu - clusters[i].mu).norm() > config.search_radius) continue;
+      const DivergenceVector d =
+          divergences(view_of(clusters[i]), view_of(clusters[j]), config.covariance_floor);
+      const double s = decision_score(gates, d);
+      const double share = n / (n + static_cast<double>(clusters[j].n_points));
+      if ((maker[i] != kNone && s >= out[i].score) || !piece_passes(config, gates, d, share) ||
+          !touching(i, j)) {
+        continue;
+      }
+      maker[i] = j;
+      out[i].divergences = d;
+      out[i].score = s;
+    }
+    if (maker[i] == kNone) made.push_back(i);
+  }
+  return maker;
+}
+
 }  // namespace
 
 std::vector<ClusterDecision> DecisionLayer::match(const std::vector<ClusterSummary>& clusters,
@@ -243,16 +286,25 @@ std::vector<ClusterDecision> DecisionLayer::match(const std::vector<ClusterSumma
 std::vector<ClusterDecision> DecisionLayer::process(const std::vector<ClusterSummary>& clusters,
                                                     StampNs stamp, const OffsetCovariance& offset,
                                                     const CandidateReach& reach,
-                                                    const Continuation& continuation) {
+                                                    const Continuation& continuation,
+                                                    const Touching& touching) {
   std::vector<ClusterDecision> out = match(clusters, offset, reach, continuation);
+  const std::vector<std::size_t> maker = config_.new_landmark_pieces && touching
+                                             ? pieces_of_new(config_, clusters, touching, out)
+                                             : std::vector<std::size_t>(clusters.size(), kNone);
   for (std::size_t i = 0; i < clusters.size(); ++i) {
     ClusterDecision& d = out[i];
-    if (d.is_new) {
+    if (d.is_new && maker[i] == kNone) {
       d.landmark_id = map_.add(landmark_from_cluster(clusters[i], stamp));
-    } else if (!d.absorbed) {  // step 4
+    } else if (!d.is_new && !d.absorbed) {  // step 4
       map_.update(
           merge_observation(map_.get(d.landmark_id), clusters[i], stamp, config_.merge_decay));
     }
+  }
+  for (std::size_t i = 0; i < clusters.size(); ++i) {
+    if (maker[i] == kNone) continue;
+    const std::uint64_t id = out[maker[i]].landmark_id;
+    out[i] = {id, false, out[i].divergences, out[i].score, id, out[i].candidates, true, false};
   }
   return out;
 }

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "pipeline/contact.hpp"
 #include "pipeline/outline.hpp"
 #include "signature_slam/common/stopwatch.hpp"
 #include "signature_slam/features/features.hpp"
@@ -234,9 +235,16 @@ void Pipeline::track(FrameReport& report, const std::vector<ClusterSummary>& map
     const auto it = component_landmarks_.find(mapped[i].id);
     return it == component_landmarks_.end() ? std::uint64_t{0} : it->second;
   };
-  report.decisions = mode_ == MapMode::kMapping
-                         ? decision_.process(mapped, report.stamp_ns, offset, reach, continuation)
-                         : decision_.match(mapped, offset, reach, continuation);
+  // Two clusters of the frame touch when no empty voxel of the features' grid lies between them.
+  const Eigen::Isometry3d T_camera_map = T_map_camera.inverse();
+  const Touching touching = [&](std::size_t i, std::size_t j) {
+    return contact::touching(report.features.obs, mapped[i], mapped[j], T_camera_map,
+                             config_.features.leaf);
+  };
+  report.decisions =
+      mode_ == MapMode::kMapping
+          ? decision_.process(mapped, report.stamp_ns, offset, reach, continuation, touching)
+          : decision_.match(mapped, offset, reach, continuation);
   remember_components(report, mapped);
   report.ms.decision = watch.ms();
   watch = Stopwatch();

@@ -30,7 +30,11 @@
 //     does), and its colour when KL(Cat_o || Cat_l) <= max(max_categorical_kl, -ln w) (colours
 //     among the object's: Cat_l >= w Cat_o bin by bin bounds the KL by -ln w). A part is
 //     absorbed by its best such landmark (taken ones first). Any other cluster without a passing
-//     pair becomes a new landmark (ids in cluster order).
+//     pair becomes a new landmark (ids in cluster order), unless (`new_landmark_pieces`, process
+//     with the caller's contact test only) it touches a larger such cluster of the frame and
+//     passes against it as a second piece does (no offset covariance: both lie in the one frame):
+//     the sampler cut an object seen for the first time, and the piece is absorbed by the larger
+//     one's new landmark.
 //  4. Update of a matched landmark (a decayed merge of sufficient statistics): the landmark counts
 //     as w_l = merge_decay * weight points with its moments, the cluster as n_points points with
 //     its own; with a = w_l / W, b = n_points / W, W = w_l + n_points:
@@ -89,6 +93,9 @@ struct DecisionConfig {
   // switch; a second piece passes on place by the Gaussian KL or W2 gate, and on colour up to
   // -ln of its share of the object in view (step 3); false: the gates of a part alone.
   bool piece_bounds = true;
+  // switch; a cluster may be a piece of a landmark made in the same frame from a larger cluster
+  // it touches (step 3).
+  bool new_landmark_pieces = true;
   // Signature update of a matched landmark.
   double merge_decay = 0.9;  // dimensionless in (0, 1], factor on the stored weight per match
   // Regularisation of the Gaussian divergences.
@@ -116,6 +123,7 @@ struct DecisionConfig {
     v("use_continuation", use_continuation);
     v("part_angle_gates", part_angle_gates);
     v("piece_bounds", piece_bounds);
+    v("new_landmark_pieces", new_landmark_pieces);
     v("merge_decay", merge_decay, greater_than(0.0) && at_most(1.0));
     v("covariance_floor", covariance_floor, positive());
   }
@@ -149,6 +157,9 @@ using CandidateReach = std::function<double(std::size_t cluster)>;
 /// The landmark that the mixture component of cluster i (ClusterSummary::id, which the sampler
 /// keeps while the component lives) was associated with in earlier frames, or 0 for none.
 using Continuation = std::function<std::uint64_t(std::size_t cluster)>;
+/// Whether clusters i and j of the frame touch (no gap of the frame's resolution between them).
+/// An empty function: no cluster is a piece of a landmark made in the same frame.
+using Touching = std::function<bool(std::size_t i, std::size_t j)>;
 
 class DecisionLayer {
  public:
@@ -162,12 +173,13 @@ class DecisionLayer {
   std::vector<ClusterDecision> process(const std::vector<ClusterSummary>& clusters, StampNs stamp,
                                        const OffsetCovariance& offset = {},
                                        const CandidateReach& reach = {},
-                                       const Continuation& continuation = {});
+                                       const Continuation& continuation = {},
+                                       const Touching& touching = {});
 
   /// Steps 1-3 alone, the map left unchanged (localisation-only use): each cluster is matched,
   /// absorbed, or unmatched (`is_new` true with `landmark_id` 0: no landmark was made). The
-  /// decisions of `process` for the same map and clusters, but for the ids of new landmarks.
-  /// Throws as `process` does.
+  /// decisions of `process` for the same map and clusters, but for the ids of new landmarks and
+  /// for pieces of them (no landmark is made, so none takes a piece). Throws as `process` does.
   std::vector<ClusterDecision> match(const std::vector<ClusterSummary>& clusters,
                                      const OffsetCovariance& offset = {},
                                      const CandidateReach& reach = {},

@@ -3,8 +3,9 @@
 // another cluster took, is absorbed by it when only the angle gates reject the pair, and only
 // then: not for another colour, another place, a landmark out of reach, or with the switches set
 // otherwise. A second piece is judged as a piece: its place in metres (W2) and its colour up to
-// its share of the object in view. The landmark is left unchanged and match() decides as process()
-// does.
+// its share of the object in view; a piece of an object seen for the first time that touches its
+// larger piece is absorbed by the landmark that piece becomes. The landmark is left unchanged and
+// match() decides as process() does.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -212,6 +213,60 @@ TEST(DecisionContinuation, ASmallPieceMayCarryAFewOfTheObjectsColours) {
   // Blue at the share 0.2: KL = 0.82 ln(0.82 / 0.02) + 0.02 ln(0.02 / 0.82) = 2.971 > 1.609.
   piece.colour_probs = cluster(kPlace, kBlue, 40.0).colour_probs;
   EXPECT_TRUE(beside_the_whole({}, piece)[0].is_new);
+}
+
+// Whether the clusters of a frame touch: all of them, or none.
+Touching touch(bool all) {
+  return [all](std::size_t, std::size_t) { return all; };
+}
+
+TEST(DecisionContinuation, AnObjectCutAtFirstSightIsOneLandmark) {
+  // An empty map; the sampler cut the object into a whole of 100 points and a face of 25 that
+  // touches it, 0.3 m off (W2 = 0.3 m <= 0.5 m; KL = 0.5 (0.3 / 0.05)^2 = 18 nats; share 0.2).
+  ClusterSummary face = flat_face();
+  face.n_points = 25;
+  face.mu = kPlace + Eigen::Vector3d(0.3, 0, 0);
+  const std::vector<ClusterSummary> frame = {face, cluster(kPlace, kYellow, 2.5)};
+  MapStore map;
+  DecisionLayer layer(DecisionConfig{}, map);
+  const auto d = layer.process(frame, 1, {}, {}, {}, touch(true));
+  ASSERT_EQ(map.size(), 1u);
+  EXPECT_TRUE(d[1].is_new);
+  EXPECT_EQ(d[1].landmark_id, 1u);
+  EXPECT_TRUE(d[0].absorbed);
+  EXPECT_FALSE(d[0].is_new);
+  EXPECT_EQ(d[0].landmark_id, 1u);
+  EXPECT_NEAR(d[0].divergences.gaussian_w2, 0.3, 1e-9);
+  EXPECT_NEAR(d[0].divergences.gaussian_kl, 18.0, 1e-9);
+  EXPECT_EQ(map.get(1).weight, 100.0f);  // the piece is not merged
+  // match() makes no landmark, so nothing takes the piece: both are unmatched.
+  MapStore empty;
+  const auto m = DecisionLayer(DecisionConfig{}, empty).match(frame);
+  EXPECT_TRUE(m[0].is_new && m[1].is_new);
+  EXPECT_EQ(m[0].landmark_id, 0u);
+}
+
+TEST(DecisionContinuation, ObjectsApartOrOfAnotherColourAreTwoLandmarks) {
+  ClusterSummary face = flat_face();
+  face.n_points = 25;
+  face.mu = kPlace + Eigen::Vector3d(0.3, 0, 0);
+  const ClusterSummary whole = cluster(kPlace, kYellow, 2.5);
+  const auto landmarks = [&](DecisionConfig config, const ClusterSummary& piece, bool touching) {
+    MapStore map;
+    DecisionLayer(config, map).process({piece, whole}, 1, {}, {}, {}, touch(touching));
+    return map.size();
+  };
+  EXPECT_EQ(landmarks({}, face, true), 1u);
+  EXPECT_EQ(landmarks({}, face, false), 2u);  // a gap between them: two objects
+  DecisionConfig off;
+  off.new_landmark_pieces = false;
+  EXPECT_EQ(landmarks(off, face, true), 2u);
+  ClusterSummary blue = face;
+  blue.colour_probs = cluster(kPlace, kBlue, 40.0).colour_probs;
+  EXPECT_EQ(landmarks({}, blue, true), 2u);
+  ClusterSummary far = face;
+  far.mu = kPlace + Eigen::Vector3d(0.6, 0, 0);  // beyond W2's bound
+  EXPECT_EQ(landmarks({}, far, true), 2u);
 }
 
 TEST(DecisionContinuation, TheSwitchTurnsItOff) {

@@ -9,12 +9,7 @@
 // frame 9. Without the component's continuation it becomes a second landmark of the box there.
 #include <gtest/gtest.h>
 
-#include <cstdint>
-#include <vector>
-
-#include "signature_slam/eval/association_evaluation.hpp"
-#include "signature_slam/pipeline/pipeline.hpp"
-#include "signature_slam/sim/simulator.hpp"
+#include "common/one_room_run.hpp"
 
 namespace signature_slam {
 namespace {
@@ -25,25 +20,12 @@ struct Outcome {
 };
 
 Outcome first_frames(bool use_continuation) {
-  SimulatorConfig sim;
-  sim.layout = "one_room";
-  sim.laps = 1;
-  sim.frames_per_lap = 100;
-  Rng rng(71);
-  Simulator simulator(sim, rng);
   PipelineConfig config;
   config.decision.use_continuation = use_continuation;
-  Pipeline pipeline(config, simulator.T_base_camera());
-  AssociationScorer scorer(AssociationScorer::kVisitGapS,
-                           static_cast<std::size_t>(config.pipeline.min_landmark_points));
   Outcome run;
-  SimulatedFrame frame;
-  while (frame.index < 12 && simulator.next(frame)) {
-    const FrameReport report = pipeline.process(frame.cloud, frame.T_odom_base);
-    scorer.add(frame.cloud, report);
+  run.scores = test::one_room_run(71, 12, config, [&](const FrameReport& report) {
     for (const ClusterDecision& d : report.decisions) run.continued += d.continued;
-  }
-  run.scores = scorer.scores();
+  });
   return run;
 }
 
