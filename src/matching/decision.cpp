@@ -123,17 +123,23 @@ const Take* find_take(const std::vector<Take>& takes, std::uint64_t landmark) {
   return t == takes.end() ? nullptr : &*t;
 }
 
-// Whether divergences `d` of a second piece, the share `share` of its object in view, pass
-// `gates` (those of a part) as a piece does (decision.hpp, step 3): the place by the Gaussian KL
-// gate or the W2 gate, the colour up to max(max_categorical_kl, -ln share).
+// A piece's share of the object that it and `whole` are pieces of, by points.
+double share(const ClusterSummary& piece, const ClusterSummary& whole) {
+  const double n = static_cast<double>(piece.n_points);
+  return n / (n + static_cast<double>(whole.n_points));
+}
+
+// Whether divergences `d` of a second piece, the share `w` of its object in view, pass `gates`
+// (those of a part) as a piece does (decision.hpp, step 3): the place by the Gaussian KL gate or
+// the W2 gate, the colour up to max(max_categorical_kl, -ln w).
 bool piece_passes(const DecisionConfig& config, DecisionConfig gates, const DivergenceVector& d,
-                  double share) {
+                  double w) {
   if (config.piece_bounds) {
     if (config.use_gaussian_w2 && d.gaussian_w2 <= config.max_gaussian_w2) {
       gates.use_gaussian_kl = false;
       gates.use_gaussian_w2 = false;
     }
-    gates.max_categorical_kl = std::max(gates.max_categorical_kl, -std::log(share));
+    gates.max_categorical_kl = std::max(gates.max_categorical_kl, -std::log(w));
   }
   return decision_passes(gates, d);
 }
@@ -171,9 +177,8 @@ Part part_of(const FrameParts& f, std::size_t i, std::uint64_t continued) {
   const auto as_piece = [&](const Pair& p) {
     const Take* t = find_take(f.takes, near[p.candidate].id);
     if (t == nullptr) return false;
-    const double n = static_cast<double>(f.clusters[i].n_points);
-    const double share = n / (n + static_cast<double>(f.clusters[t->cluster].n_points));
-    return piece_passes(f.config, f.gates, p.divergences, share);
+    return piece_passes(f.config, f.gates, p.divergences,
+                        share(f.clusters[i], f.clusters[t->cluster]));
   };
   if (const Pair* p = part_pair(i, f.pairs, as_piece)) return {p, false};
   if (continued == 0) return {nullptr, false};
@@ -205,15 +210,13 @@ std::vector<std::size_t> pieces_of_new(const DecisionConfig& config,
   std::vector<std::size_t> made;
   const DecisionConfig gates = part_gates(config);
   for (const std::size_t i : order) {
-    const double n = static_cast<double>(clusters[i].n_points);
     for (const std::size_t j : made) {
       if ((clusters[j].mu - clusters[i].mu).norm() > config.search_radius) continue;
       const DivergenceVector d =
           divergences(view_of(clusters[i]), view_of(clusters[j]), config.covariance_floor);
       const double s = decision_score(gates, d);
-      const double share = n / (n + static_cast<double>(clusters[j].n_points));
-      if ((maker[i] != kNone && s >= out[i].score) || !piece_passes(config, gates, d, share) ||
-          !touching(i, j)) {
+      if ((maker[i] != kNone && s >= out[i].score) ||
+          !piece_passes(config, gates, d, share(clusters[i], clusters[j])) || !touching(i, j)) {
         continue;
       }
       maker[i] = j;
