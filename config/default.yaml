@@ -25,7 +25,7 @@ decision:
   use_offset_covariance: true  # switch, KL against the landmark widened by the filter's uncertainty of where it lies relative to the robot
   use_gaussian_w2: true        # switch, gate on the 2-Wasserstein distance of pairs without the offset covariance (with it the filter's uncertainty judges the location)
   max_gaussian_w2: 0.5         # m, threshold on W2(N_o, N_l)
-  use_exponential_kl: true     # switch, gate on KL(Exp_o || Exp_l)
+  use_exponential_kl: false    # switch, gate and score on KL(Exp_o || Exp_l); off: its limit is one-sided in the rate ratio, the H^2 gate is symmetric (docs/model.md section 6, step 2)
   max_exponential_kl: 1.5      # nats, threshold on KL(Exp_o || Exp_l)
   use_exponential_h2: true     # switch, gate on the squared Hellinger distance of the angles
   max_exponential_h2: 0.4      # dimensionless in (0, 1], threshold on H^2(Exp_o, Exp_l)

@@ -72,11 +72,14 @@ struct DecisionConfig {
   // switch; W2 gates only pairs without an offset covariance (the filter's uncertainty judges
   // where a landmark may lie better than a bound in metres that drift outgrows).
   bool use_gaussian_w2 = true;
-  double max_gaussian_w2 = 0.5;     // m, W2(N_o, N_l); pose error plus a half-seen object's drift
-  bool use_exponential_kl = true;   // switch
-  double max_exponential_kl = 1.5;  // nats; lambda ratio about 3.9 at the limit
+  double max_gaussian_w2 = 0.5;  // m, W2(N_o, N_l); pose error plus a half-seen object's drift
+  // switch, off: the angle rate of a view moves with the view both ways, and this KL's limit is
+  // one-sided (the H^2 gate below is symmetric; docs/model.md section 6, step 2).
+  bool use_exponential_kl = false;
+  // nats; at the limit lambda_l / lambda_o about 3.8, or lambda_o / lambda_l about 11
+  double max_exponential_kl = 1.5;
   bool use_exponential_h2 = true;   // switch
-  double max_exponential_h2 = 0.4;  // dimensionless in (0, 1]; lambda ratio 9 at the limit
+  double max_exponential_h2 = 0.4;  // dimensionless in (0, 1]; lambda ratio 9 either way
   bool use_categorical_kl = true;   // switch; ignored for frames without colour
   double max_categorical_kl = 0.5;  // nats, KL(Cat_o || Cat_l)
   // Weights of the combined score (enabled divergences only, each in units of its threshold).

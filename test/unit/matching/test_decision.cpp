@@ -225,6 +225,34 @@ TEST(Decision, BestScoringCandidateWins) {
   EXPECT_TRUE(decision_passes(layer.config(), result[0].divergences));
 }
 
+// The angle gate at the defaults is H^2 alone, symmetric in r = lambda_l / lambda_o
+// (docs/model.md section 6, step 2): H^2 = 1 - 2 sqrt(r) / (1 + r) is 1 - 4 / 5 = 0.2 at r = 4 and
+// r = 1/4, and 1 - 2 sqrt(10) / 11 = 0.42504 > 0.4 at r = 10 and 1/10. A view with four times the
+// landmark's mean angle matches it although its KL, r - 1 - ln r = 3 - ln 4 = 1.6137 nats, is
+// beyond max_exponential_kl; with that gate on it would be a new landmark.
+TEST(Decision, TheAngleGateIsSymmetricInTheRateRatio) {
+  for (const double r : {4.0, 0.25, 10.0, 0.1}) {
+    MapStore map;
+    DecisionLayer layer(DecisionConfig{}, map);
+    const double lambda_l = 8.0;
+    const std::uint64_t id =
+        layer.process({cluster(kPlace, kYellow, 0.05, lambda_l)}, 1)[0].landmark_id;
+    const auto seen = layer.process({cluster(kPlace, kYellow, 0.05, lambda_l / r)}, 2);
+    const double h2 = 1.0 - 2.0 * std::sqrt(r) / (1.0 + r);
+    EXPECT_NEAR(seen[0].divergences.exponential_h2, h2, 1e-9) << r;
+    EXPECT_NEAR(seen[0].divergences.exponential_kl, r - 1.0 - std::log(r), 1e-9) << r;
+    EXPECT_EQ(seen[0].is_new, r == 10.0 || r == 0.1) << r;
+    EXPECT_EQ(seen[0].compared_id, id) << r;
+  }
+  DecisionConfig with_kl;
+  with_kl.use_exponential_kl = true;
+  MapStore map;
+  DecisionLayer layer(with_kl, map);
+  layer.process({cluster(kPlace, kYellow, 0.05, 8.0)}, 1);
+  EXPECT_TRUE(layer.process({cluster(kPlace, kYellow, 0.05, 2.0)}, 2)[0].is_new);
+  EXPECT_FALSE(layer.process({cluster(kPlace, kYellow, 0.05, 32.0)}, 3)[0].is_new);
+}
+
 TEST(Decision, CandidatesAreTheLandmarksWithinTheRadius) {
   // A 3,000-landmark map; the candidate count must equal a brute-force count of landmark means
   // within search_radius of each cluster mean.
