@@ -5,7 +5,8 @@ start at 8 phases around the loop, odometry from the identity, 100 s later, agai
 relocalisation was ever wrong, the ATE of both sessions in the one map frame against the first's
 alone, the landmarks after the second session against the first's, and the same session in
 localisation mode (map file unchanged, ATE against mapping mode). A session in another room
-must never be relocalised. Writes its section of BENCHMARKS.md.
+must never be relocalised. Writes its section of BENCHMARKS.md; with `--seed S` (another room for
+both sessions) it prints the table and leaves BENCHMARKS.md alone.
 
 Run through `scripts/benchmark --sessions` (which builds first and puts the tools on PATH)."""
 import argparse
@@ -238,7 +239,16 @@ def main():
     parser.add_argument("--size", help="camera resolution WxH (default: the simulator's 640x480)")
     parser.add_argument("--keep-bags", action="store_true",
                         help="keep the simulated bags (about 14 GB at 640x480) for another run")
+    parser.add_argument("--seed", type=int, default=FIRST["seed"],
+                        help="the room of both sessions (the simulator's seed); BENCHMARKS.md is "
+                             "updated only for the default room and other room")
+    parser.add_argument("--other-seed", type=int, default=OTHER["seed"],
+                        help="the other room, whose session must never be relocalised")
     args = parser.parse_args()
+    if args.other_seed == args.seed:
+        parser.error("--other-seed must name another room than --seed")
+    defaults = (args.seed, args.other_seed) == (FIRST["seed"], OTHER["seed"])
+    FIRST["seed"], OTHER["seed"] = args.seed, args.other_seed
     global KEEP_BAGS
     KEEP_BAGS = args.keep_bags
     if args.size:
@@ -274,7 +284,7 @@ def main():
     print("\n".join(lines))
     if not first["unchanged"]:
         sys.exit("benchmark: localisation mode changed the map file")
-    if not args.quick:
+    if not args.quick and defaults:
         write_benchmarks(lines)
     print(f"benchmark: sessions took {time.time() - started:.0f} s", file=sys.stderr)
 
