@@ -177,11 +177,11 @@ if(NOT SIGNATURE_SLAM_CORE_ONLY)
                    --work ${CMAKE_CURRENT_BINARY_DIR}/benchmark_smoke)
   set_tests_properties(benchmark_smoke PROPERTIES TIMEOUT 600 ENVIRONMENT
                        "PATH=${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}:$ENV{PATH}")
-  # benchmark_sessions.py end to end on tiny sessions in a room other than the default (--seed):
+  # benchmark_sessions.py end to end on tiny sessions in two rooms other than the default (--seed):
   # it exits 1 when localisation mode changed the map file; no doc update.
   add_test(NAME benchmark_sessions_smoke
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/benchmark_sessions.py --quick
-                   --seed 21 --work ${CMAKE_CURRENT_BINARY_DIR}/benchmark_sessions_smoke)
+                   --seed 21,31 --work ${CMAKE_CURRENT_BINARY_DIR}/benchmark_sessions_smoke)
   set_tests_properties(benchmark_sessions_smoke PROPERTIES TIMEOUT 300 ENVIRONMENT
                        "PATH=${CATKIN_DEVEL_PREFIX}/lib/${PROJECT_NAME}:$ENV{PATH}")
   # benchmark.py's plausibility check of the figures, on made-up results.

@@ -6,7 +6,8 @@ relocalisation was ever wrong, the ATE of both sessions in the one map frame aga
 alone, the landmarks after the second session against the first's, and the same session in
 localisation mode (map file unchanged, ATE against mapping mode). A session in another room
 must never be relocalised. Writes its section of BENCHMARKS.md; with `--seed S` (another room for
-both sessions) it prints the table and leaves BENCHMARKS.md alone.
+both sessions, or `--seed S1,S2,...` several, then a line per room) it prints the tables and leaves
+BENCHMARKS.md alone.
 
 Run through `scripts/benchmark --sessions` (which builds first and puts the tools on PATH)."""
 import argparse
@@ -228,41 +229,15 @@ def write_benchmarks(lines):
                                               "sessions (scripts/benchmark --sessions)")
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--work", default=os.path.join(bench.ROOT, "build", "benchmark_sessions"))
-    parser.add_argument("--quick", action="store_true",
-                        help="tiny sequences, two phases, no BENCHMARKS.md update (smoke test)")
-    parser.add_argument("--keep-first", action="store_true",
-                        help="reuse the first session's map and trajectory from an earlier run")
-    parser.add_argument("--phases", type=int, default=len(PHASES), help="run the first N phases only")
-    parser.add_argument("--size", help="camera resolution WxH (default: the simulator's 640x480)")
-    parser.add_argument("--keep-bags", action="store_true",
-                        help="keep the simulated bags (about 14 GB at 640x480) for another run")
-    parser.add_argument("--seed", type=int, default=FIRST["seed"],
-                        help="the room of both sessions (the simulator's seed); BENCHMARKS.md is "
-                             "updated only for the default room and other room")
-    parser.add_argument("--other-seed", type=int, default=OTHER["seed"],
-                        help="the other room, whose session must never be relocalised")
-    args = parser.parse_args()
-    if args.other_seed == args.seed:
-        parser.error("--other-seed must name another room than --seed")
-    defaults = (args.seed, args.other_seed) == (FIRST["seed"], OTHER["seed"])
-    FIRST["seed"], OTHER["seed"] = args.seed, args.other_seed
-    global KEEP_BAGS
-    KEEP_BAGS = args.keep_bags
-    if args.size:
-        width, height = map(int, args.size.split("x"))
-        SIZE.update(width=width, height=height)
-    os.makedirs(args.work, exist_ok=True)
-    load = os.getloadavg()[0]
-    started = time.time()
-    db = os.path.join(args.work, "first.db")
-    files = {"est.txt": os.path.join(args.work, "first.est.txt")}
-    gt = os.path.join(args.work, "first.groundtruth.txt")
+def evaluate_room(args, work, load):
+    """The first session, the second sessions and the other room for the room FIRST["seed"]."""
+    os.makedirs(work, exist_ok=True)
+    db = os.path.join(work, "first.db")
+    files = {"est.txt": os.path.join(work, "first.est.txt")}
+    gt = os.path.join(work, "first.groundtruth.txt")
     if not (args.keep_first and all(os.path.exists(p) for p in (db, files["est.txt"], gt))):
-        bag, _ = simulate("first", FIRST["seed"], FIRST["simulator"], args.work, args.quick)
-        _, files, _ = process(bag, args.work, "first", ["--map", db])
+        bag, _ = simulate("first", FIRST["seed"], FIRST["simulator"], work, args.quick)
+        _, files, _ = process(bag, work, "first", ["--map", db])
         discard(bag)
     truth = bench.read_tum(gt)
     first = {"db": db, "gt": gt, "est": files["est.txt"], "landmarks": landmark_count(db),
@@ -274,15 +249,86 @@ def main():
     before = export(db)
     rows = []
     for k, phase in enumerate(PHASES[::4] if args.quick else PHASES[:args.phases]):
-        rows.append(second_session(k, phase, first, args.work, args.quick))
+        rows.append(second_session(k, phase, first, work, args.quick))
         m = rows[-1]["mapping"]
-        print(f"benchmark: phase {phase:.3f}: found {m['found'][:1]}, ATE both {m['ate_both']:.3f} m",
-              file=sys.stderr, flush=True)
+        print(f"benchmark: seed {FIRST['seed']} phase {phase:.3f}: found {m['found'][:1]}, "
+              f"ATE both {m['ate_both']:.3f} m", file=sys.stderr, flush=True)
     first["unchanged"] = export(db) == before
-    other = other_room(first, args.work, args.quick)
-    lines = report(first, rows, other, load)
-    print("\n".join(lines))
-    if not first["unchanged"]:
+    other = other_room(first, work, args.quick)
+    return first, rows, other, report(first, rows, other, load)
+
+
+def span(values, digits):
+    return f"{min(values):.{digits}f}-{max(values):.{digits}f}" if values else "-"
+
+
+def summary(rooms):
+    """One line per room (seed, first, rows, other): the targets over its phases."""
+    lines = ["| room (seed) | first session: landmarks, EKF ATE (m) | within 5 s, 0.10 m, 3 deg: "
+             "aligned truth / truth | found after (s) | largest error against the aligned truth "
+             "(m, deg) | wrong | ATE both / first | landmarks / first's | localisation / mapping | "
+             "other room: relocalisations in 20 s |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for seed, first, rows, other in rooms:
+        found = [r["mapping"]["found"][0] for r in rows if r["mapping"]["found"]]
+        never = len(rows) - len(found)
+        wrong = sum(1 for r in rows for x in r["mapping"]["found"] if x["truth"][0] > WRONG_M)
+        m = [r["mapping"] for r in rows]
+        lines.append(
+            f"| {seed} | {first['landmarks']}, {first['ate']:.3f} | "
+            f"**{sum(meets(x, 'map') for x in found)}** / {sum(meets(x, 'truth') for x in found)} "
+            f"of {len(rows)} | {span([x['t'] for x in found], 1)}{f', {never} never' if never else ''} | "
+            f"{max((x['map'][0] for x in found), default=0):.3f}, "
+            f"{max((x['map'][1] for x in found), default=0):.2f} | {wrong} | "
+            f"{span([x['ate_both'] / first['ate'] for x in m], 2)} | "
+            f"{span([x['landmarks'] / first['landmarks'] for x in m], 2)} | "
+            f"{span([r['localization']['ate_both'] / r['mapping']['ate_both'] for r in rows], 2)} | "
+            f"{other['relocalizations']} (seed {OTHER['seed']}) |")
+    return lines
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--work", default=os.path.join(bench.ROOT, "build", "benchmark_sessions"))
+    parser.add_argument("--quick", action="store_true",
+                        help="tiny sequences, two phases, no BENCHMARKS.md update (smoke test)")
+    parser.add_argument("--keep-first", action="store_true",
+                        help="reuse the first session's map and trajectory from an earlier run")
+    parser.add_argument("--phases", type=int, default=len(PHASES), help="run the first N phases only")
+    parser.add_argument("--size", help="camera resolution WxH (default: the simulator's 640x480)")
+    parser.add_argument("--keep-bags", action="store_true",
+                        help="keep the simulated bags (about 14 GB at 640x480) for another run")
+    parser.add_argument("--seed", default=str(FIRST["seed"]),
+                        help="the room of both sessions (the simulator's seed), or several "
+                             "separated by commas (each in WORK/seed_S, then a line per room); "
+                             "BENCHMARKS.md is updated only for the default room and other room")
+    parser.add_argument("--other-seed", type=int, default=OTHER["seed"],
+                        help="the other room, whose session must never be relocalised")
+    args = parser.parse_args()
+    try:
+        seeds = [int(x) for x in args.seed.split(",")]
+    except ValueError:
+        parser.error(f"--seed: not a seed or a list of seeds: {args.seed}")
+    if args.other_seed in seeds:
+        parser.error("--other-seed must name another room than --seed")
+    defaults = (seeds, args.other_seed) == ([FIRST["seed"]], OTHER["seed"])
+    OTHER["seed"] = args.other_seed
+    global KEEP_BAGS
+    KEEP_BAGS = args.keep_bags
+    if args.size:
+        width, height = map(int, args.size.split("x"))
+        SIZE.update(width=width, height=height)
+    load = os.getloadavg()[0]
+    started = time.time()
+    rooms = []
+    for seed in seeds:
+        FIRST["seed"] = seed
+        work = args.work if len(seeds) == 1 else os.path.join(args.work, f"seed_{seed}")
+        first, rows, other, lines = evaluate_room(args, work, load)
+        print("\n".join(lines))
+        rooms.append((seed, first, rows, other))
+    if len(seeds) > 1:
+        print("\n".join(summary(rooms)))
+    if not all(first["unchanged"] for _, first, _, _ in rooms):
         sys.exit("benchmark: localisation mode changed the map file")
     if not args.quick and defaults:
         write_benchmarks(lines)
