@@ -178,6 +178,11 @@ def other_room(first, work, quick):
             "relocalizations": summary["relocalizations"]}
 
 
+def wrong_count(found):
+    """The relocalisations more than WRONG_M from the truth."""
+    return sum(1 for x in found if x["truth"][0] > WRONG_M)
+
+
 def meets(found, error):
     return found["t"] <= TARGET_SECONDS and found[error][0] <= 0.10 and found[error][1] <= 3.0
 
@@ -202,7 +207,7 @@ def report(first, rows, other, load):
     for r in rows:
         m, loc = r["mapping"], r["localization"]
         found = m["found"]
-        bad = sum(1 for x in found if x["truth"][0] > WRONG_M)
+        bad = wrong_count(found)
         wrong += bad
         if found:
             x = found[0]
@@ -269,16 +274,17 @@ def summary(rooms):
              "(m, deg) | wrong | ATE both / first | landmarks / first's | localisation / mapping | "
              "other room: relocalisations in 20 s |", "|---|---|---|---|---|---|---|---|---|---|"]
     for seed, first, rows, other in rooms:
-        found = [r["mapping"]["found"][0] for r in rows if r["mapping"]["found"]]
-        never = len(rows) - len(found)
-        wrong = sum(1 for r in rows for x in r["mapping"]["found"] if x["truth"][0] > WRONG_M)
         m = [r["mapping"] for r in rows]
+        found = [x["found"][0] for x in m if x["found"]]
+        never = len(rows) - len(found)
+        after = span([x["t"] for x in found], 1) + (f", {never} never" if never else "")
         lines.append(
             f"| {seed} | {first['landmarks']}, {first['ate']:.3f} | "
             f"**{sum(meets(x, 'map') for x in found)}** / {sum(meets(x, 'truth') for x in found)} "
-            f"of {len(rows)} | {span([x['t'] for x in found], 1)}{f', {never} never' if never else ''} | "
+            f"of {len(rows)} | {after} | "
             f"{max((x['map'][0] for x in found), default=0):.3f}, "
-            f"{max((x['map'][1] for x in found), default=0):.2f} | {wrong} | "
+            f"{max((x['map'][1] for x in found), default=0):.2f} | "
+            f"{sum(wrong_count(x['found']) for x in m)} | "
             f"{span([x['ate_both'] / first['ate'] for x in m], 2)} | "
             f"{span([x['landmarks'] / first['landmarks'] for x in m], 2)} | "
             f"{span([r['localization']['ate_both'] / r['mapping']['ate_both'] for r in rows], 2)} | "
