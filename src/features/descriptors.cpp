@@ -1,4 +1,4 @@
-// Surface normals, FPFH and the angular scalar (docs/model.md section 1, a).
+// Surface normals and the angular scalar of the FPFH (docs/model.md section 1, a).
 // The FPFH arithmetic is that of pcl::FPFHEstimation (Rusu 2009) so that the result can be
 // checked against PCL; only the neighbour search is shared and the work laid out for speed.
 #include <Eigen/Eigenvalues>
@@ -112,120 +112,118 @@ int bin_of(double value_in_unit_interval) {
 }
 
 constexpr float kInvTwoPi = 1.0f / (2.0f * static_cast<float>(M_PI));
+constexpr int kCentre = kFpfhBins / 2;  // the bin of a plane's pair features
 
 constexpr std::uint8_t kNoPair = 0xff;  // pair features undefined (see pair_features)
 
-// Counts the pair-feature bins of the pairs (p, q > p) into p's row of `counts` and records them
-// in `bins` (3 per neighbour entry) for q. The pair features are symmetric: the source of the
-// Darboux frame is chosen by the normals, not by the order of the pair (Rusu 2009), so each
+// A pair's distance from the plane's histogram: sum over its three features of |bin - 5|, in
+// 0..15 (the pair's share of a's earth mover's distance, docs/model.md section 1).
+std::uint8_t pair_distance(float f1, float f2, float f3) {
+  const int d = std::abs(bin_of((f1 + M_PI) * kInvTwoPi) - kCentre) +
+                std::abs(bin_of((f2 + 1.0) * 0.5) - kCentre) +
+                std::abs(bin_of((f3 + 1.0) * 0.5) - kCentre);
+  return static_cast<std::uint8_t>(d);
+}
+
+// The pairs (p, q > p): their distances summed into moved[p] and counted into good[p], and
+// recorded in `dist` (one per neighbour entry) for q. The pair features are symmetric: the source
+// of the Darboux frame is chosen by the normals, not by the order of the pair (Rusu 2009), so each
 // unordered pair is computed once.
-void count_pairs_forward(const PointsF& points, const PointsF& normals, const Neighbourhoods& nb,
-                         const std::vector<std::uint8_t>& normal_ok, std::uint32_t p, float* counts,
-                         std::vector<std::uint8_t>& bins) {
+void pairs_forward(const PointsF& points, const PointsF& normals, const Neighbourhoods& nb,
+                   const std::vector<std::uint8_t>& normal_ok, std::uint32_t p,
+                   std::uint32_t& moved, std::uint32_t& good, std::vector<std::uint8_t>& dist) {
   const Eigen::Vector3f p1 = points.row(p).transpose();
   const Eigen::Vector3f n1 = normals.row(p).transpose();
   for (std::uint32_t i = nb.begin[p]; i < nb.end[p]; ++i) {
     const std::uint32_t q = nb.index[i];
     if (q <= p || normal_ok[q] == 0) continue;
     float f1 = 0.0f, f2 = 0.0f, f3 = 0.0f;
-    std::uint8_t* b = &bins[3 * static_cast<std::size_t>(i)];
     if (!darboux(p1, n1, points.row(q).transpose(), normals.row(q).transpose(), f1, f2, f3)) {
-      b[0] = kNoPair;
       continue;
     }
-    b[0] = static_cast<std::uint8_t>(bin_of((f1 + M_PI) * kInvTwoPi));
-    b[1] = static_cast<std::uint8_t>(kFpfhBins + bin_of((f2 + 1.0) * 0.5));
-    b[2] = static_cast<std::uint8_t>(2 * kFpfhBins + bin_of((f3 + 1.0) * 0.5));
-    for (int f = 0; f < 3; ++f) counts[b[f]] += 1.0f;
+    dist[i] = pair_distance(f1, f2, f3);
+    moved += dist[i];
+    ++good;
   }
 }
 
-// SPFH of every point with a valid normal: 100 / (neighbours with valid normals) per pair in
-// each sub-histogram (pcl::FPFHEstimation::computePointSPFHSignature).
-Fpfh compute_spfh(const PointsF& points, const PointsF& normals, const Neighbourhoods& nb,
-                  const std::vector<std::uint8_t>& normal_ok, int threads) {
+// What a needs of each point's SPFH (pcl::FPFHEstimation::computePointSPFHSignature, 100 /
+// (neighbours with valid normals) per pair in each sub-histogram): `moved`, the SPFH's summed
+// distance from the plane's histogram, sum_f sum_b SPFH_f[b] |b - 5|; and `mass`, the mass of one
+// sub-histogram (100 unless some pair features are undefined; the same in all three).
+struct SpfhMoments {
+  std::vector<float> moved, mass;
+};
+
+SpfhMoments spfh_moments(const PointsF& points, const PointsF& normals, const Neighbourhoods& nb,
+                         const std::vector<std::uint8_t>& normal_ok, int threads) {
   const auto n = static_cast<std::ptrdiff_t>(points.rows());
-  Fpfh spfh = Fpfh::Zero(n, 33);
-  std::vector<std::uint8_t> bins(3 * nb.index.size(), kNoPair);
+  const auto count = static_cast<std::size_t>(n);
+  std::vector<std::uint32_t> moved(count, 0), good(count, 0);
+  std::vector<std::uint8_t> dist(nb.index.size(), kNoPair);
 #pragma omp parallel for schedule(dynamic, 128) num_threads(threads) if (n > 1000)
   for (std::ptrdiff_t p = 0; p < n; ++p) {
-    if (normal_ok[static_cast<std::size_t>(p)] != 0) {
-      count_pairs_forward(points, normals, nb, normal_ok, static_cast<std::uint32_t>(p),
-                          spfh.row(p).data(), bins);
+    const auto u = static_cast<std::size_t>(p);
+    if (normal_ok[u] != 0) {
+      pairs_forward(points, normals, nb, normal_ok, static_cast<std::uint32_t>(p), moved[u],
+                    good[u], dist);
     }
   }
-  for (std::uint32_t p = 0; p < static_cast<std::uint32_t>(n); ++p) {  // the pairs seen from q
+  for (std::uint32_t p = 0; p < count; ++p) {  // the pairs seen from q
     for (std::uint32_t i = nb.begin[p]; i < nb.end[p]; ++i) {
-      const std::uint8_t* b = &bins[3 * static_cast<std::size_t>(i)];
-      if (nb.index[i] <= p || b[0] == kNoPair) continue;
-      for (int f = 0; f < 3; ++f) spfh(nb.index[i], b[f]) += 1.0f;
+      if (nb.index[i] <= p || dist[i] == kNoPair) continue;
+      moved[nb.index[i]] += dist[i];
+      ++good[nb.index[i]];
     }
   }
-  for (std::uint32_t p = 0; p < static_cast<std::uint32_t>(n); ++p) {
+  SpfhMoments out{std::vector<float>(count, 0.0f), std::vector<float>(count, 0.0f)};
+  for (std::uint32_t p = 0; p < count; ++p) {
     std::uint32_t pairs = 0;
     for (std::uint32_t i = nb.begin[p]; i < nb.end[p]; ++i) {
       pairs += (nb.index[i] != p && normal_ok[nb.index[i]] != 0) ? 1u : 0u;
     }
-    if (pairs > 0) spfh.row(p) *= 100.0f / static_cast<float>(pairs);
+    if (pairs == 0) continue;
+    const float scale = 100.0f / static_cast<float>(pairs);
+    out.moved[p] = scale * static_cast<float>(moved[p]);
+    out.mass[p] = scale * static_cast<float>(good[p]);
   }
-  return spfh;
-}
-
-// FPFH of one point: the 1/d^2-weighted sum of its neighbours' SPFH, each sub-histogram
-// normalised to 100 (pcl::FPFHEstimation::weightPointSPFHSignature). False if undefined.
-// The sub-histogram sums are accumulated as weight x (the neighbour's SPFH sub-sum, 100 or 0),
-// which equals PCL's bin-by-bin sum up to rounding.
-bool weight_spfh(const Fpfh& spfh, const std::vector<float>& spfh_mass, const Neighbourhoods& nb,
-                 const std::vector<std::uint8_t>& ok, std::size_t p, float* out) {
-  double sums[3] = {0.0, 0.0, 0.0};
-  for (std::uint32_t i = nb.begin[p]; i < nb.end[p]; ++i) {
-    const std::uint32_t q = nb.index[i];
-    if (nb.sq_dist[i] == 0.0f || ok[q] == 0) continue;
-    const float weight = 1.0f / nb.sq_dist[i];
-    const float* h = spfh.row(q).data();
-    for (int b = 0; b < 3 * kFpfhBins; ++b) out[b] += h[b] * weight;
-    for (int f = 0; f < 3; ++f) sums[f] += static_cast<double>(weight * spfh_mass[3 * q + f]);
-  }
-  if (sums[0] == 0.0 || sums[1] == 0.0 || sums[2] == 0.0) return false;
-  for (int b = 0; b < 3 * kFpfhBins; ++b) {
-    out[b] = static_cast<float>(out[b] * (100.0 / sums[b / kFpfhBins]));
-  }
-  return true;
+  return out;
 }
 
 }  // namespace
 
-Fpfh compute_fpfh(const PointsF& points, const PointsF& normals, const Neighbourhoods& nb,
-                  std::vector<std::uint8_t>& valid, int threads) {
+// a is linear in the FPFH (docs/model.md section 1): with the FPFH's weights w_q = 1 / d_pq^2
+// and each sub-histogram normalised to 100 by sum_q w_q mass_q (pcl::FPFHEstimation::
+// weightPointSPFHSignature),
+//     a = (1/1500) sum_f 100 (sum_q w_q SPFH_qf) . |b - 5| / sum_q w_q mass_q
+//       = (sum_q w_q moved_q) / (15 sum_q w_q mass_q),
+// so the 33 bins are never formed; a equals the scalar of PCL's FPFH up to float rounding.
+std::vector<double> angle_scalars(const PointsF& points, const PointsF& normals,
+                                  const Neighbourhoods& nb, std::vector<std::uint8_t>& valid,
+                                  int threads) {
   const auto n = static_cast<std::ptrdiff_t>(points.rows());
   const std::vector<std::uint8_t> normal_ok = valid;
-  const Fpfh spfh = compute_spfh(points, normals, nb, normal_ok, threads);
-  std::vector<float> spfh_mass(3 * static_cast<std::size_t>(n));
-  for (std::ptrdiff_t p = 0; p < n; ++p) {
-    for (int f = 0; f < 3; ++f) {
-      spfh_mass[3 * static_cast<std::size_t>(p) + f] =
-          spfh.row(p).segment<kFpfhBins>(f * kFpfhBins).sum();
-    }
-  }
-  Fpfh fpfh = Fpfh::Zero(n, 33);
+  const SpfhMoments spfh = spfh_moments(points, normals, nb, normal_ok, threads);
+  std::vector<double> angles(static_cast<std::size_t>(n), 0.0);
 #pragma omp parallel for schedule(dynamic, 128) num_threads(threads) if (n > 1000)
   for (std::ptrdiff_t p = 0; p < n; ++p) {
     const auto u = static_cast<std::size_t>(p);
-    if (normal_ok[u] != 0 && !weight_spfh(spfh, spfh_mass, nb, normal_ok, u, fpfh.row(p).data())) {
-      fpfh.row(p).setZero();
-      valid[u] = 0;
+    if (normal_ok[u] == 0) continue;
+    double moved = 0.0, mass = 0.0;
+    for (std::uint32_t i = nb.begin[u]; i < nb.end[u]; ++i) {
+      const std::uint32_t q = nb.index[i];
+      if (nb.sq_dist[i] == 0.0f || normal_ok[q] == 0) continue;
+      const float weight = 1.0f / nb.sq_dist[i];
+      moved += static_cast<double>(weight * spfh.moved[q]);
+      mass += static_cast<double>(weight * spfh.mass[q]);
+    }
+    if (mass == 0.0) {
+      valid[u] = 0;  // no neighbour has a pair: the FPFH is undefined
+    } else {
+      angles[u] = moved / (3.0 * kCentre * mass);
     }
   }
-  return fpfh;
-}
-
-double angle_scalar(const float* fpfh_row) {
-  // (1/1500) sum_f sum_b H_f[b] |b - 5|: the mean earth mover's distance to the plane's FPFH.
-  double moved = 0.0;
-  for (int b = 0; b < 3 * kFpfhBins; ++b) {
-    moved += static_cast<double>(fpfh_row[b]) * std::abs(b % kFpfhBins - kFpfhBins / 2);
-  }
-  return moved / (3.0 * 100.0 * (kFpfhBins / 2));
+  return angles;
 }
 
 }  // namespace signature_slam::features

@@ -147,8 +147,8 @@ FeatureResult FeatureExtractor::extract(const RawCloud& cloud,
   const features::PointsF normals = features::estimate_normals(
       kept.points, nb, static_cast<float>(config_.normal_radius), valid, config_.threads);
   out.ms.normals = stage.lap();
-  const features::Fpfh fpfh =
-      features::compute_fpfh(kept.points, normals, nb, valid, config_.threads);
+  const std::vector<double> angles =
+      features::angle_scalars(kept.points, normals, nb, valid, config_.threads);
   std::vector<std::uint32_t> rows;  // kept point of each output row
   for (std::uint32_t i = 0; i < valid.size(); ++i) {
     if (valid[i] != 0) rows.push_back(i);
@@ -156,7 +156,7 @@ FeatureResult FeatureExtractor::extract(const RawCloud& cloud,
   out.counts.isolated_removed = kept.voxel.size() - rows.size();
   out.obs.angles.resize(static_cast<Eigen::Index>(rows.size()));
   for (std::size_t r = 0; r < rows.size(); ++r) {
-    out.obs.angles[static_cast<Eigen::Index>(r)] = features::angle_scalar(fpfh.row(rows[r]).data());
+    out.obs.angles[static_cast<Eigen::Index>(r)] = angles[rows[r]];
   }
   out.ms.fpfh = stage.lap();
   if (rows.empty()) return finish("no point has a full neighbourhood (normal and FPFH)");

@@ -121,14 +121,13 @@ PointsF estimate_normals(const PointsF& points, const Neighbourhoods& nb, float 
 bool pair_features(const Eigen::Vector3f& p1, const Eigen::Vector3f& n1, const Eigen::Vector3f& p2,
                    const Eigen::Vector3f& n2, float& f1, float& f2, float& f3);
 
-/// FPFH of every point with valid[p] over the neighbourhoods `nb`, using only neighbours with
-/// valid normals (pcl::FPFHEstimation arithmetic). Points whose FPFH is undefined (no valid
-/// neighbour) get valid[p] = 0 and a zero row.
-Fpfh compute_fpfh(const PointsF& points, const PointsF& normals, const Neighbourhoods& nb,
-                  std::vector<std::uint8_t>& valid, int threads);
-
-/// The angular scalar a of one FPFH row (features.hpp): 0 for a plane, in [0, 1].
-double angle_scalar(const float* fpfh_row);
+/// The angular scalar a (features.hpp, docs/model.md section 1) of every point with valid[p]: that
+/// of its FPFH over the neighbourhoods `nb`, using only neighbours with valid normals
+/// (pcl::FPFHEstimation arithmetic), in [0, 1] and 0 for a plane. Points whose FPFH is undefined
+/// (no neighbour with a pair) get valid[p] = 0 and a = 0.
+std::vector<double> angle_scalars(const PointsF& points, const PointsF& normals,
+                                  const Neighbourhoods& nb, std::vector<std::uint8_t>& valid,
+                                  int threads);
 
 /// Colour counts (N x kColourBins) of the k nearest usable points of every usable point; rows of
 /// unusable points are 0. `rgb` holds 3 bytes per point.

@@ -17,8 +17,9 @@
 //  5. one radius search per point (radius `fpfh_radius`, on a uniform grid) shared by
 //  6. surface normals (PCA of the neighbours within `normal_radius`, flipped towards the sensor);
 //     a point with fewer than 3 such neighbours has no normal and is dropped ("isolated");
-//  7. FPFH (Rusu 2009, the exact arithmetic of pcl::FPFHEstimation: 3 x 11 bins, 1/d^2 weights);
-//  8. the angular scalar a (below) and the colour signature c (below);
+//  7. FPFH (Rusu 2009, the exact arithmetic of pcl::FPFHEstimation: 3 x 11 bins, 1/d^2 weights),
+//     reduced to the angular scalar a (below), which is linear in it: the bins are never formed;
+//  8. the colour signature c (below);
 //  9. positions pushed through T_map_sensor into the map frame.
 // Observations::voxel holds each row's index in the voxel grid of stage 2 (before the filters);
 // FeatureResult::point_of_raw maps every input point to its row (-1: dropped at some stage).

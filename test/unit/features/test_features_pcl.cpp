@@ -72,12 +72,19 @@ TEST_F(FeaturesVsPcl, NormalsMatchPcl) {
   EXPECT_GE(static_cast<double>(close), 0.99 * static_cast<double>(compared));
 }
 
-// FPFH from the same normals (PCL's), so that only the search and the FPFH arithmetic are
-// compared. Differences come from the atan2 approximation and float summation order, which move
-// a pair's contribution to the next bin only at a bin edge. Tolerance per point: L1 distance over
-// the 33 bins (total mass 300) below 1 for 99% of points, below 10 for all; the angle scalar a
-// within 0.01 for all.
-TEST_F(FeaturesVsPcl, FpfhMatchesPcl) {
+// The angle scalar a of PCL's FPFH, by its definition (docs/model.md section 1): the mean earth
+// mover's distance of the three sub-histograms (mass 100 each) to the plane's, bin 5.
+double angle_of_fpfh(const float* fpfh_row) {
+  double moved = 0.0;
+  for (int b = 0; b < 33; ++b) moved += static_cast<double>(fpfh_row[b]) * std::abs(b % 11 - 5);
+  return moved / 1500.0;
+}
+
+// The angle scalar from the same normals (PCL's), so that only the search and the FPFH arithmetic
+// are compared; ours never forms the 33 bins. Differences come from the atan2 approximation and
+// float summation order, which move a pair's contribution to the next bin only at a bin edge:
+// within 0.001 for 99% of points and 0.01 for all.
+TEST_F(FeaturesVsPcl, AngleScalarMatchesPclFpfh) {
   const PointsF& points = grid_->points;
   const PointsF normals = pcl_reference::normals(points, 2.5 * kLeaf, 2);
   std::vector<std::uint8_t> valid(static_cast<std::size_t>(points.rows()));
@@ -87,20 +94,21 @@ TEST_F(FeaturesVsPcl, FpfhMatchesPcl) {
   ASSERT_EQ(std::count(valid.begin(), valid.end(), 0), 0) << "the scene has isolated points";
   const features::PointGrid search(points, static_cast<float>(5 * kLeaf));
   const auto nb = search.radius_neighbours(static_cast<float>(5 * kLeaf), 2);
-  const features::Fpfh ours = features::compute_fpfh(points, normals, nb, valid, 2);
+  const std::vector<double> ours = features::angle_scalars(points, normals, nb, valid, 2);
   const features::Fpfh reference = pcl_reference::fpfh(points, normals, 5 * kLeaf, 2);
+  ASSERT_EQ(std::count(valid.begin(), valid.end(), 0), 0) << "every point has an FPFH in PCL";
   std::size_t close = 0;
-  double worst = 0.0, worst_angle = 0.0;
+  double worst = 0.0, spread = 0.0;
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
-    const double l1 = (ours.row(i) - reference.row(i)).cwiseAbs().sum();
-    close += l1 < 1.0 ? 1 : 0;
-    worst = std::max(worst, l1);
-    worst_angle = std::max(worst_angle, std::abs(features::angle_scalar(ours.row(i).data()) -
-                                                 features::angle_scalar(reference.row(i).data())));
+    const double expected = angle_of_fpfh(reference.row(i).data());
+    const double error = std::abs(ours[static_cast<std::size_t>(i)] - expected);
+    close += error < 0.001 ? 1 : 0;
+    worst = std::max(worst, error);
+    spread = std::max(spread, expected);
   }
+  EXPECT_GT(spread, 0.1);  // the scene has edges: the comparison is not of planes only
   EXPECT_GE(static_cast<double>(close), 0.99 * static_cast<double>(points.rows()));
-  EXPECT_LT(worst, 10.0);
-  EXPECT_LT(worst_angle, 0.01);
+  EXPECT_LT(worst, 0.01);
 }
 
 // Statistical outlier removal (20 neighbours, 1 standard deviation) against
