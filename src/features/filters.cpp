@@ -216,33 +216,28 @@ std::size_t restore_plane_contacts(const PointsF& points,
     return h;
   };
   const auto r = static_cast<float>(radius);
-  std::vector<std::uint32_t> rows;   // candidates and anchors
-  std::vector<std::uint8_t> anchor;  // per entry of rows: an object point (else a candidate)
+  std::vector<std::uint32_t> candidates, anchors;
   for (std::uint32_t p = 0; p < keep.size(); ++p) {
     if (keep_before[p] == 0) continue;
     const float h = height(p);
-    const bool candidate = keep[p] == 0 && h > min_height;
     // An anchor farther than a band and a radius from the planes cannot touch a candidate.
     const float z = points(p, 2);
-    const bool is_anchor = keep[p] != 0 && h > 2.0f * band.at(z) && h < band.at(z + r) + r;
-    if (!candidate && !is_anchor) continue;
-    rows.push_back(p);
-    anchor.push_back(is_anchor ? 1 : 0);
+    if (keep[p] == 0 && h > min_height) {
+      candidates.push_back(p);
+    } else if (keep[p] != 0 && h > 2.0f * band.at(z) && h < band.at(z + r) + r) {
+      anchors.push_back(p);
+    }
   }
-  PointsF subset(static_cast<Eigen::Index>(rows.size()), 3);
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    subset.row(static_cast<Eigen::Index>(i)) = points.row(rows[i]);
+  PointsF subset(static_cast<Eigen::Index>(anchors.size()), 3);
+  for (std::size_t i = 0; i < anchors.size(); ++i) {
+    subset.row(static_cast<Eigen::Index>(i)) = points.row(anchors[i]);
   }
-  const PointGrid grid(subset, static_cast<float>(radius));
-  const Neighbourhoods nb = grid.radius_neighbours(static_cast<float>(radius), 1);
+  const PointGrid grid(subset, r);
   std::size_t restored = 0;
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    if (anchor[i] != 0) continue;
-    for (std::size_t j = nb.begin[i]; j < nb.end[i]; ++j) {
-      if (anchor[nb.index[j]] == 0) continue;
-      keep[rows[i]] = 1;
+  for (const std::uint32_t p : candidates) {
+    if (grid.any_within(points.row(p).transpose(), r)) {
+      keep[p] = 1;
       ++restored;
-      break;
     }
   }
   return restored;

@@ -135,6 +135,24 @@ Neighbourhoods PointGrid::radius_neighbours(float radius, int threads) const {
   return nb;
 }
 
+bool PointGrid::any_within(const Eigen::Vector3f& q, float radius) const {
+  if (radius > cell_) throw std::invalid_argument("features: search radius exceeds grid cell");
+  if (order_.empty()) return false;
+  std::array<std::int64_t, 3> home{};
+  for (int d = 0; d < 3; ++d) home[d] = detail::floor_to_int(q[d] * inv_cell_) - min_[d];
+  const float r2 = radius * radius;
+  for (int dz = -1; dz <= 1; ++dz) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      const auto range = row(home[0] - 1, 2, home[1] + dy, home[2] + dz);
+      for (std::size_t j = range.first; j < range.second; ++j) {
+        const float dx = sorted_(j, 0) - q[0], ey = sorted_(j, 1) - q[1], ez = sorted_(j, 2) - q[2];
+        if (dx * dx + ey * ey + ez * ez <= r2) return true;
+      }
+    }
+  }
+  return false;
+}
+
 std::vector<std::uint32_t> PointGrid::k_nearest(std::uint32_t p, int k,
                                                 const std::vector<std::uint8_t>& usable) const {
   const auto home = cell_of(p);
