@@ -108,11 +108,11 @@ features:
   outlier_neighbours: 20    # points, neighbours of the mean-distance statistic (PCL's MeanK)
   outlier_stddev: 1.0       # standard deviations, mean-distance rejection threshold
   plane_removal: true       # switch, remove dominant planes (floor, walls, table) with RANSAC
-  plane_count: 3            # planes, at most this many removed, largest first
+  plane_count: 8            # planes, at most this many removed, largest first (floor, ceiling, walls, and the slices of far walls that depth noise leaves)
   plane_distance: 0.02      # m, RANSAC inlier distance to the plane
   plane_depth_noise: 0.0    # 1/m, depth noise sigma(z) = this z^2 (Kinect: 1.425e-3); the band widens to 3 sigma(z) beyond plane_distance; 0: off
   plane_iterations: 200     # iterations, RANSAC draws per plane at most (it stops sooner at 99 % confidence)
-  plane_min_points: 500     # points, a smaller plane is kept and stops the removal
+  plane_min_points: 500     # leaf x leaf squares; a plane whose inliers, projected onto it, cover fewer is kept and stops the removal
   plane_contact_height: 0.005  # m, plane inliers farther than this from it that touch a kept point stay (object bases); >= plane_distance: off
   normal_radius: 0.075      # m, neighbourhood of the normal PCA
   fpfh_radius: 0.10         # m, neighbourhood of SPFH and FPFH weighting (>= normal_radius; cost grows with it)

@@ -75,9 +75,9 @@ std::vector<std::uint8_t> optional_filters(const FeaturesConfig& config,
     const std::vector<std::uint8_t> keep_before = keep;
     const features::PlaneBand band{static_cast<float>(config.plane_distance),
                                    static_cast<float>(config.plane_depth_noise)};
-    const auto planes = features::remove_planes(grid.points, keep, config.plane_count, band,
-                                                config.plane_iterations, config.plane_min_points,
-                                                out.counts.plane_points_removed);
+    const auto planes = features::remove_planes(
+        grid.points, keep, config.plane_count, band, config.plane_iterations,
+        config.plane_min_points, static_cast<float>(config.leaf), out.counts.plane_points_removed);
     out.counts.planes_removed = planes.size();
     if (config.plane_contact_height < config.plane_distance) {
       out.counts.plane_contacts_kept = features::restore_plane_contacts(

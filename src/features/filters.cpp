@@ -118,6 +118,31 @@ std::vector<std::uint32_t> inliers_of(const Eigen::Vector4f& plane, const Points
   return out;
 }
 
+// The area of `rows` on `plane` in cells of edge `cell`: the points projected onto the plane
+// and counted once per occupied square. A surface sampled once per voxel has about one voxel
+// per cell, but depth noise spreads a face over two or more layers of voxels, which a count of
+// its points would take for a larger face.
+std::size_t plane_cells(const PointsF& points, const std::vector<std::uint32_t>& rows,
+                        const Eigen::Vector4f& plane, float cell) {
+  const Eigen::Vector3f n = plane.head<3>();
+  Eigen::Index least = 0;
+  n.cwiseAbs().minCoeff(&least);
+  const Eigen::Vector3f u = n.cross(Eigen::Vector3f::Unit(least)).normalized();
+  const Eigen::Vector3f v = n.cross(u);
+  const float inv = 1.0f / cell;
+  std::vector<std::uint64_t> keys;
+  keys.reserve(rows.size());
+  for (const std::uint32_t p : rows) {
+    const Eigen::Vector3f q = points.row(p).transpose();
+    const auto i = static_cast<std::int32_t>(std::floor(q.dot(u) * inv));
+    const auto j = static_cast<std::int32_t>(std::floor(q.dot(v) * inv));
+    keys.push_back(static_cast<std::uint64_t>(static_cast<std::uint32_t>(i)) << 32 |
+                   static_cast<std::uint32_t>(j));
+  }
+  std::sort(keys.begin(), keys.end());
+  return static_cast<std::size_t>(std::unique(keys.begin(), keys.end()) - keys.begin());
+}
+
 }  // namespace
 
 std::size_t remove_outliers(const PointsF& points, std::vector<std::uint8_t>& keep, int mean_k,
@@ -167,7 +192,7 @@ std::size_t remove_outliers(const PointsF& points, std::vector<std::uint8_t>& ke
 
 std::vector<Eigen::Vector4f> remove_planes(const PointsF& points, std::vector<std::uint8_t>& keep,
                                            int count, const PlaneBand& band, int iterations,
-                                           int min_points, std::size_t& removed) {
+                                           int min_points, float cell, std::size_t& removed) {
   removed = 0;
   std::vector<Eigen::Vector4f> planes;
   std::mt19937 rng(kPlaneSeed);
@@ -195,7 +220,7 @@ std::vector<Eigen::Vector4f> remove_planes(const PointsF& points, std::vector<st
       model = again;
       inliers.swap(more);
     }
-    if (inliers.size() < static_cast<std::size_t>(min_points)) break;
+    if (plane_cells(points, inliers, model, cell) < static_cast<std::size_t>(min_points)) break;
     for (const std::uint32_t p : inliers) keep[p] = 0;
     removed += inliers.size();
     planes.push_back(model);

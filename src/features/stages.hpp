@@ -52,11 +52,13 @@ struct PlaneBand {
 /// Removes up to `count` dominant planes, largest first, among the points with keep[p]: RANSAC
 /// (its fixed seed, hypotheses scored on a fixed-size sample of the points, at most `iterations`)
 /// with inliers within `band` of the plane, then least-squares refits, as pcl::SACSegmentation;
-/// stops at a plane of fewer than `min_points` inliers. Returns the planes removed, as (n, d)
-/// with |n| = 1 and n . p + d the signed distance (m) of p; `removed` gets their points.
+/// stops at a plane whose inliers, projected onto it, cover fewer than `min_points` squares of
+/// edge `cell` (m; the voxel leaf, so that the points lie within 2^30 cells of the origin).
+/// Returns the planes removed, as (n, d) with |n| = 1 and n . p + d the signed distance (m) of
+/// p; `removed` gets their points.
 std::vector<Eigen::Vector4f> remove_planes(const PointsF& points, std::vector<std::uint8_t>& keep,
                                            int count, const PlaneBand& band, int iterations,
-                                           int min_points, std::size_t& removed);
+                                           int min_points, float cell, std::size_t& removed);
 
 /// Gives back the plane points that touch an object (features.hpp, stage 4): a point that
 /// remove_planes took (keep_before set, keep cleared) is kept again when it lies farther than

@@ -78,13 +78,15 @@ struct FeaturesConfig {
   int outlier_mean_k = 20;       // points, neighbours of the mean-distance statistic (MeanK)
   double outlier_stddev = 1.0;   // standard deviations, mean-distance rejection threshold
   bool plane_removal = true;     // switch, remove dominant planes with RANSAC
-  int plane_count = 3;           // planes, at most this many removed, largest first (floor, walls)
+  int plane_count = 8;           // planes, at most this many removed, largest first (floor, walls)
   double plane_distance = 0.02;  // m, RANSAC inlier distance to the plane
   // 1/m, sensor depth noise sigma(z) = plane_depth_noise z^2 (Kinect: 1.425e-3, Khoshelham
   // 2012); the inlier band widens to 3 sigma(z) where that exceeds plane_distance. 0: off.
   double plane_depth_noise = 0.0;
   int plane_iterations = 200;  // iterations, RANSAC per plane
-  int plane_min_points = 500;  // points, a smaller plane is kept (and stops the removal)
+  // leaf x leaf squares, a plane whose inliers projected onto it cover fewer is kept (and stops
+  // the removal): its area, which depth noise spreading a face over voxel layers does not inflate
+  int plane_min_points = 500;
   // m, plane inliers farther than this from their plane that touch an object point stay: the
   // bases of objects standing on the table (>= plane_distance: off).
   double plane_contact_height = 0.005;

@@ -57,7 +57,8 @@ TEST(FeaturesOnData, MilkSceneTableFlatCartonEdgesAndColours) {
   std::size_t table_points = 0;
   const features::PlaneBand band{static_cast<float>(config.plane_distance), 0.0f};
   ASSERT_EQ(features::remove_planes(grid.points, keep, 1, band, config.plane_iterations,
-                                    config.plane_min_points, table_points)
+                                    config.plane_min_points, static_cast<float>(config.leaf),
+                                    table_points)
                 .size(),
             1u);
 

@@ -138,7 +138,8 @@ TEST_F(FeaturesVsPcl, PlaneMatchesPcl) {
   const PointsF& points = grid_->points;
   std::vector<std::uint8_t> keep(static_cast<std::size_t>(points.rows()), 1);
   std::size_t removed = 0;
-  const auto planes = features::remove_planes(points, keep, 1, {0.02f, 0.0f}, 200, 500, removed);
+  const auto planes = features::remove_planes(points, keep, 1, {0.02f, 0.0f}, 200, 500,
+                                              static_cast<float>(kLeaf), removed);
   ASSERT_EQ(planes.size(), 1u);
   std::vector<std::uint8_t> inlier;
   Eigen::Vector4f reference = pcl_reference::plane(points, 0.02, 200, inlier);

@@ -51,7 +51,7 @@ TEST(PlaneRemoval, FindsTheTableAndReturnsItsModel) {
   const features::PointsF points = scene.matrix();
   std::vector<std::uint8_t> keep(points.rows(), 1);
   std::size_t removed = 0;
-  const auto planes = features::remove_planes(points, keep, 3, kBand, 200, 500, removed);
+  const auto planes = features::remove_planes(points, keep, 3, kBand, 200, 500, 0.03f, removed);
   // The table and the face's three rows at most 2 cm high are one plane; what is left (35 face
   // points) is fewer than 500, so the removal stops there.
   ASSERT_EQ(planes.size(), 1u);
@@ -76,7 +76,7 @@ TEST(PlaneRemoval, ContactsOfKeptPointsComeBack) {
   const std::vector<std::uint8_t> before(points.rows(), 1);
   std::vector<std::uint8_t> keep = before;
   std::size_t removed = 0;
-  const auto planes = features::remove_planes(points, keep, 1, kBand, 200, 500, removed);
+  const auto planes = features::remove_planes(points, keep, 1, kBand, 200, 500, 0.03f, removed);
   ASSERT_EQ(planes.size(), 1u);
   const std::size_t restored =
       features::restore_plane_contacts(points, planes, before, keep, kBand, kMinHeight, kRadius);
@@ -99,7 +99,7 @@ TEST(PlaneRemoval, ContactsNeedAKeptNeighbour) {
   for (std::size_t p = scene.first_face + 4 * 7; p < before.size(); ++p) before[p] = 0;
   std::vector<std::uint8_t> keep = before;
   std::size_t removed = 0;
-  const auto planes = features::remove_planes(points, keep, 1, kBand, 200, 500, removed);
+  const auto planes = features::remove_planes(points, keep, 1, kBand, 200, 500, 0.03f, removed);
   ASSERT_EQ(planes.size(), 1u);
   EXPECT_EQ(
       features::restore_plane_contacts(points, planes, before, keep, kBand, kMinHeight, kRadius),
@@ -136,11 +136,51 @@ TEST(PlaneRemoval, NoisyFarWallIsOnePlane) {
   const auto taken = [&](const features::PlaneBand& band) {
     std::vector<std::uint8_t> keep(wall.size(), 1);
     std::size_t removed = 0;
-    features::remove_planes(points, keep, 1, band, 200, 500, removed);
+    features::remove_planes(points, keep, 1, band, 200, 500, 0.03f, removed);
     return static_cast<double>(removed) / static_cast<double>(wall.size());
   };
   EXPECT_LT(taken(kBand), 0.75);
   EXPECT_GT(taken(features::PlaneBand{0.02f, 1.425e-3f}), 0.99);
+}
+
+// A wall 2 m x 2 m at z = 4 sampled every 3 cm, and 0.5 m in front of it a box face of
+// `columns` x `rows` points every 3 cm in `layers` layers 1 cm apart in depth (as depth noise
+// spreads a face over voxel layers), offset by half a cell from the squares the area is counted
+// in. The wall is the first plane; the face is the second only if it covers 500 squares of 3 cm:
+// 20 x 12 = 240 squares in 3 layers (720 points) does not, 30 x 24 = 720 in one layer does.
+std::size_t planes_with_face(int columns, int rows, int layers, std::size_t& face_kept) {
+  std::vector<Eigen::Vector3f> cloud;
+  for (int i = 0; i < 67; ++i) {
+    for (int j = 0; j < 67; ++j)
+      cloud.emplace_back(-1.0f + 0.03f * static_cast<float>(i),
+                         -1.0f + 0.03f * static_cast<float>(j), 4.0f);
+  }
+  const std::size_t first_face = cloud.size();
+  for (int layer = 0; layer < layers; ++layer) {
+    for (int i = 0; i < columns; ++i) {
+      for (int j = 0; j < rows; ++j)
+        cloud.emplace_back(0.015f + 0.03f * static_cast<float>(i),
+                           0.015f + 0.03f * static_cast<float>(j),
+                           3.49f + 0.01f * static_cast<float>(layer));
+    }
+  }
+  features::PointsF points(static_cast<Eigen::Index>(cloud.size()), 3);
+  for (std::size_t p = 0; p < cloud.size(); ++p)
+    points.row(static_cast<Eigen::Index>(p)) = cloud[p];
+  std::vector<std::uint8_t> keep(cloud.size(), 1);
+  std::size_t removed = 0;
+  const auto planes = features::remove_planes(points, keep, 3, kBand, 200, 500, 0.03f, removed);
+  face_kept = 0;
+  for (std::size_t p = first_face; p < cloud.size(); ++p) face_kept += keep[p];
+  return planes.size();
+}
+
+TEST(PlaneRemoval, AFaceInLayersIsMeasuredByItsArea) {
+  std::size_t kept = 0;
+  EXPECT_EQ(planes_with_face(20, 12, 3, kept), 1u);
+  EXPECT_EQ(kept, 720u);
+  EXPECT_EQ(planes_with_face(30, 24, 1, kept), 2u);
+  EXPECT_EQ(kept, 0u);
 }
 
 }  // namespace

@@ -1,12 +1,13 @@
 // The pipeline hands the decision layer each cluster's mixture component (docs/model.md section 8,
-// step 6): a partial view that the mixture tracks is no second landmark of its object.
+// step 6): a view that the mixture tracks is no new landmark.
 //
-// The data: the first 13 frames of the simulator's one_room at seed 71, 640x480, the defaults
-// throughout. A green box (object 1, 0.54 x 0.30 x 0.64 m) is mapped whole in frames 1-3; from
-// frame 4 on one flat face of it stays in view, and the mixture carries the same component over.
-// The face's angle rate grows frame by frame (about 39 in frame 4 to 163 in frame 9, against the
-// box's 15: a face has no edges), until the angle gates reject it against the box's landmark in
-// frame 9. Without the component's continuation it becomes a second landmark of the box there.
+// The data: the first 40 frames of the simulator's one_room at seed 15, 640x480, the defaults
+// throughout. Six objects get landmarks; in frame 39, where the sixth is first mapped, one cluster
+// is absorbed as the continuation of a landmark its mixture component was associated with.
+// Without the continuation that cluster is one more landmark. (Until the plane removal measured
+// a plane by its area, seed 71's first 13 frames showed the case with a box face; since then
+// that face is one landmark with or without the continuation. Seed 15 is the only one of 21
+// seeds searched, frames 0-99 each, where the continuation decides a landmark.)
 #include <gtest/gtest.h>
 
 #include "common/one_room_run.hpp"
@@ -23,21 +24,20 @@ Outcome first_frames(bool use_continuation) {
   PipelineConfig config;
   config.decision.use_continuation = use_continuation;
   Outcome run;
-  run.scores = test::one_room_run(71, 12, config, [&](const FrameReport& report) {
+  run.scores = test::one_room_run(15, 39, config, [&](const FrameReport& report) {
     for (const ClusterDecision& d : report.decisions) run.continued += d.continued;
   });
   return run;
 }
 
-TEST(PipelineContinuation, APartialViewTheMixtureTracksIsNoSecondLandmark) {
+TEST(PipelineContinuation, AViewTheMixtureTracksIsNoNewLandmark) {
   const Outcome with = first_frames(true);
-  EXPECT_EQ(with.scores.objects, 1u);
-  EXPECT_EQ(with.scores.object_landmarks, 1u);
+  EXPECT_EQ(with.scores.objects, 6u);
   EXPECT_GE(with.continued, 1u);
-  // The same frames without it: the face is a second landmark of the box.
+  // The same frames without it: the cluster it absorbed is one more landmark.
   const Outcome without = first_frames(false);
-  EXPECT_EQ(without.scores.objects, 1u);
-  EXPECT_EQ(without.scores.object_landmarks, 2u);
+  EXPECT_EQ(without.scores.objects, 6u);
+  EXPECT_EQ(without.scores.object_landmarks, with.scores.object_landmarks + 1);
   EXPECT_EQ(without.continued, 0u);
 }
 

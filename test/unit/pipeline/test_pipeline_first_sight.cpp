@@ -3,10 +3,10 @@
 // landmark, not two.
 //
 // The data: the first 22 frames of the simulator's one_room at seed 161, 640x480, the defaults
-// throughout. Three objects come into view. Two of them are cut at first sight into a large
-// piece and a small one of a few dozen points that touches it (frames 16 and 21); the small
-// piece is absorbed by the landmark the large one becomes. Without the rule each small piece is
-// a second landmark of its object.
+// throughout. Three objects come into view. One of them is cut at first sight into a large
+// piece and a small one of a few dozen points that touches it (frame 16); the small piece is
+// absorbed by the landmark the large one becomes. Without the rule the small piece is a second
+// landmark of its object.
 #include <gtest/gtest.h>
 
 #include "common/one_room_run.hpp"
@@ -26,7 +26,7 @@ TEST(PipelineFirstSight, AnObjectCutAtFirstSightIsOneLandmark) {
   EXPECT_EQ(with.object_landmarks, 3u);
   const AssociationScores without = first_frames(false);
   EXPECT_EQ(without.objects, 3u);
-  EXPECT_EQ(without.object_landmarks, 5u);
+  EXPECT_EQ(without.object_landmarks, 4u);
 }
 
 }  // namespace

@@ -53,9 +53,10 @@ Eigen::Isometry3d camera_pose(double height, double tilt) {
 // A room with `objects` on its floor, seen from camera_pose(height, tilt) (by default a table-top
 // view, objects 0.8-1 m away).
 RawCloud render(const std::vector<SceneObject>& objects, bool organised = true, double height = 0.6,
-                std::uint64_t seed = 3, double tilt = 35.0 * M_PI / 180.0) {
+                std::uint64_t seed = 3, double tilt = 35.0 * M_PI / 180.0, double room = 3.0) {
   Scene scene({150, 120, 90}, {205, 200, 185}, {235, 235, 235});
-  scene.add_room(Eigen::AlignedBox3d(Eigen::Vector3d(-3, -3, 0), Eigen::Vector3d(3, 3, 3)));
+  scene.add_room(
+      Eigen::AlignedBox3d(Eigen::Vector3d(-room, -room, 0), Eigen::Vector3d(room, room, 3)));
   for (const SceneObject& o : objects) scene.add_object(o);
   SimulatorConfig cfg;
   const DepthCamera camera(cfg);
@@ -244,7 +245,7 @@ TEST(Segmentation, NoSegmentStraddlesTwoObjectsOnMosd) {
 // The noise rule: sqrt(12) k z^2 / (w sqrt(N)) <= tolerance / (3 sqrt 2). At 0.9 m a 7.5 mm
 // cell's window is well within it (every voxel of the box and the floor around it, nearer than
 // 1.2 m, is split; the walls of the room, 3 m away, are not); at 4 m (sigma = 2.3 cm) no voxel
-// is split.
+// is split: a box 4.2 m away in a room of 12 m whose walls and floor the plane removal takes.
 TEST(Segmentation, VoxelsAreSplitOnlyWhereTheNoiseAllows) {
   const std::vector<SceneObject> near = {box(1, {0.75, 0.0, 0.1}, {0.1, 0.1, 0.1}, kRed)};
   const Segmented close_up = segment(render(near));
@@ -256,7 +257,7 @@ TEST(Segmentation, VoxelsAreSplitOnlyWhereTheNoiseAllows) {
   EXPECT_GE(close_up.stats.fine_voxels, nearby);
   EXPECT_LT(close_up.stats.fine_voxels, close_up.features.obs.size());
   const std::vector<SceneObject> far = {box(1, {4.2, 0.0, 0.3}, {0.3, 0.3, 0.3}, kRed)};
-  const Segmented distant = segment(render(far, true, 2.5));
+  const Segmented distant = segment(render(far, true, 2.5, 3, 35.0 * M_PI / 180.0, 6.0));
   ASSERT_GT(distant.features.obs.size(), 0u);
   EXPECT_EQ(distant.stats.fine_voxels, 0u);
   EXPECT_EQ(distant.stats.cells, distant.features.obs.size());
