@@ -147,8 +147,8 @@ features::PointsF normals(const features::PointsF& points, double radius, int th
   return result;
 }
 
-features::Fpfh fpfh(const features::PointsF& points, const features::PointsF& normals,
-                    double radius, int threads) {
+Fpfh fpfh(const features::PointsF& points, const features::PointsF& normals, double radius,
+          int threads) {
   auto cloud_normals = pcl::make_shared<pcl::PointCloud<pcl::Normal>>();
   cloud_normals->resize(static_cast<std::size_t>(normals.rows()));
   for (Eigen::Index i = 0; i < normals.rows(); ++i) {
@@ -156,7 +156,7 @@ features::Fpfh fpfh(const features::PointsF& points, const features::PointsF& no
         pcl::Normal(normals(i, 0), normals(i, 1), normals(i, 2));
   }
   const auto out = pcl_fpfh<pcl::PointXYZ>(to_pcl(points), cloud_normals, radius, threads);
-  features::Fpfh result(points.rows(), 33);
+  Fpfh result(points.rows(), 33);
   for (std::size_t i = 0; i < out->size(); ++i) {
     for (int b = 0; b < 33; ++b) result(static_cast<Eigen::Index>(i), b) = (*out)[i].histogram[b];
   }

@@ -38,9 +38,12 @@ class VoxelGridPeer {
 /// finds no normal.
 features::PointsF normals(const features::PointsF& points, double radius, int threads);
 
+/// Row-major N x 33 FPFH signatures (three 11-bin sub-histograms, each summing to 100).
+using Fpfh = Eigen::Matrix<float, Eigen::Dynamic, 33, Eigen::RowMajor>;
+
 /// pcl::FPFHEstimationOMP with a radius search over `points` and their `normals`.
-features::Fpfh fpfh(const features::PointsF& points, const features::PointsF& normals,
-                    double radius, int threads);
+Fpfh fpfh(const features::PointsF& points, const features::PointsF& normals, double radius,
+          int threads);
 
 /// pcl::StatisticalOutlierRemoval (mean distance to `mean_k` neighbours beyond mean + `stddev`
 /// standard deviations): 1 for each point it keeps.

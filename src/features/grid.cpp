@@ -47,11 +47,9 @@ PointGrid::PointGrid(const PointsF& points, float cell)
   }
 }
 
-std::array<std::int64_t, 3> PointGrid::cell_of(std::uint32_t p) const {
+std::array<std::int64_t, 3> PointGrid::cell_of(const float* xyz) const {
   std::array<std::int64_t, 3> c{};
-  for (int d = 0; d < 3; ++d) {
-    c[d] = detail::floor_to_int(points_(p, d) * inv_cell_) - min_[d];
-  }
+  for (int d = 0; d < 3; ++d) c[d] = detail::floor_to_int(xyz[d] * inv_cell_) - min_[d];
   return c;
 }
 
@@ -59,8 +57,8 @@ std::uint64_t PointGrid::key(const std::array<std::int64_t, 3>& c) const {
   return static_cast<std::uint64_t>(c[0] + dims_[0] * (c[1] + dims_[1] * c[2]));
 }
 
-std::pair<std::size_t, std::size_t> PointGrid::row(std::int64_t c0, std::int64_t span,
-                                                   std::int64_t c1, std::int64_t c2) const {
+PointGrid::Range PointGrid::row(std::int64_t c0, std::int64_t span, std::int64_t c1,
+                                std::int64_t c2) const {
   if (c1 < 0 || c1 >= dims_[1] || c2 < 0 || c2 >= dims_[2]) return {0, 0};
   const std::int64_t a = std::max<std::int64_t>(c0, 0);
   const std::int64_t b = std::min<std::int64_t>(c0 + span, dims_[0] - 1);
@@ -69,6 +67,14 @@ std::pair<std::size_t, std::size_t> PointGrid::row(std::int64_t c0, std::int64_t
   const auto last = std::upper_bound(first, keys_.end(), key({b, c1, c2}));
   return {static_cast<std::size_t>(first - keys_.begin()),
           static_cast<std::size_t>(last - keys_.begin())};
+}
+
+std::array<PointGrid::Range, 9> PointGrid::rows_around(
+    const std::array<std::int64_t, 3>& home) const {
+  std::array<Range, 9> ranges{};
+  for (int dz = -1, r = 0; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy) ranges[r++] = row(home[0] - 1, 2, home[1] + dy, home[2] + dz);
+  return ranges;
 }
 
 Neighbourhoods PointGrid::radius_neighbours(float radius, int threads) const {
@@ -93,11 +99,7 @@ Neighbourhoods PointGrid::radius_neighbours(float radius, int threads) const {
     auto& out_index = chunk_index[chunk];
     auto& out_dist = chunk_dist[chunk];
     for (std::size_t c = chunk * cells / kChunks; c < (chunk + 1) * cells / kChunks; ++c) {
-      const auto home = cell_of(order_[cell_start[c]]);
-      std::array<std::pair<std::size_t, std::size_t>, 9> ranges{};
-      for (int dz = -1, r = 0; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          ranges[r++] = row(home[0] - 1, 2, home[1] + dy, home[2] + dz);
+      const std::array<Range, 9> ranges = rows_around(cell_of(order_[cell_start[c]]));
       for (std::size_t i = cell_start[c]; i < cell_start[c + 1]; ++i) {
         const std::uint32_t p = order_[i];
         const float px = sorted_(i, 0), py = sorted_(i, 1), pz = sorted_(i, 2);
@@ -138,16 +140,11 @@ Neighbourhoods PointGrid::radius_neighbours(float radius, int threads) const {
 bool PointGrid::any_within(const Eigen::Vector3f& q, float radius) const {
   if (radius > cell_) throw std::invalid_argument("features: search radius exceeds grid cell");
   if (order_.empty()) return false;
-  std::array<std::int64_t, 3> home{};
-  for (int d = 0; d < 3; ++d) home[d] = detail::floor_to_int(q[d] * inv_cell_) - min_[d];
   const float r2 = radius * radius;
-  for (int dz = -1; dz <= 1; ++dz) {
-    for (int dy = -1; dy <= 1; ++dy) {
-      const auto range = row(home[0] - 1, 2, home[1] + dy, home[2] + dz);
-      for (std::size_t j = range.first; j < range.second; ++j) {
-        const float dx = sorted_(j, 0) - q[0], ey = sorted_(j, 1) - q[1], ez = sorted_(j, 2) - q[2];
-        if (dx * dx + ey * ey + ez * ez <= r2) return true;
-      }
+  for (const Range& range : rows_around(cell_of(q.data()))) {
+    for (std::size_t j = range.first; j < range.second; ++j) {
+      const float dx = sorted_(j, 0) - q[0], dy = sorted_(j, 1) - q[1], dz = sorted_(j, 2) - q[2];
+      if (dx * dx + dy * dy + dz * dz <= r2) return true;
     }
   }
   return false;

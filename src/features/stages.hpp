@@ -14,8 +14,6 @@ namespace signature_slam::features {
 
 /// Row-major N x 3 single-precision points or normals (sensor frame).
 using PointsF = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;
-/// Row-major N x 33 FPFH signatures (three 11-bin sub-histograms, each summing to 100).
-using Fpfh = Eigen::Matrix<float, Eigen::Dynamic, 33, Eigen::RowMajor>;
 constexpr int kFpfhBins = 11;  // bins per FPFH sub-histogram (PCL's FPFHSignature33)
 
 struct VoxelGrid {
@@ -100,11 +98,15 @@ class PointGrid {
                                        const std::vector<std::uint8_t>& usable) const;
 
  private:
-  std::array<std::int64_t, 3> cell_of(std::uint32_t p) const;
+  using Range = std::pair<std::size_t, std::size_t>;  // a range of order_
+
+  std::array<std::int64_t, 3> cell_of(const float* xyz) const;
+  std::array<std::int64_t, 3> cell_of(std::uint32_t p) const { return cell_of(&points_(p, 0)); }
   std::uint64_t key(const std::array<std::int64_t, 3>& c) const;
-  // Points of the cells (c0 .. c0 + span, c1, c2) along the x row, as a range of order_.
-  std::pair<std::size_t, std::size_t> row(std::int64_t c0, std::int64_t span, std::int64_t c1,
-                                          std::int64_t c2) const;
+  // Points of the cells (c0 .. c0 + span, c1, c2) along the x row.
+  Range row(std::int64_t c0, std::int64_t span, std::int64_t c1, std::int64_t c2) const;
+  // Points of the 27 cells around `home` (itself included), as 9 x rows.
+  std::array<Range, 9> rows_around(const std::array<std::int64_t, 3>& home) const;
 
   const PointsF& points_;
   float inv_cell_;

@@ -95,7 +95,7 @@ TEST_F(FeaturesVsPcl, AngleScalarMatchesPclFpfh) {
   const features::PointGrid search(points, static_cast<float>(5 * kLeaf));
   const auto nb = search.radius_neighbours(static_cast<float>(5 * kLeaf), 2);
   const std::vector<double> ours = features::angle_scalars(points, normals, nb, valid, 2);
-  const features::Fpfh reference = pcl_reference::fpfh(points, normals, 5 * kLeaf, 2);
+  const pcl_reference::Fpfh reference = pcl_reference::fpfh(points, normals, 5 * kLeaf, 2);
   ASSERT_EQ(std::count(valid.begin(), valid.end(), 0), 0) << "every point has an FPFH in PCL";
   std::size_t close = 0;
   double worst = 0.0, spread = 0.0;

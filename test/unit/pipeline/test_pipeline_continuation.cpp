@@ -4,10 +4,7 @@
 // The data: the first 40 frames of the simulator's one_room at seed 15, 640x480, the defaults
 // throughout. Six objects get landmarks; in frame 39, where the sixth is first mapped, one cluster
 // is absorbed as the continuation of a landmark its mixture component was associated with.
-// Without the continuation that cluster is one more landmark. (Until the plane removal measured
-// a plane by its area, seed 71's first 13 frames showed the case with a box face; since then
-// that face is one landmark with or without the continuation. Seed 15 is the only one of 21
-// seeds searched, frames 0-99 each, where the continuation decides a landmark.)
+// Without the continuation that cluster is one more landmark.
 #include <gtest/gtest.h>
 
 #include "common/one_room_run.hpp"
