@@ -139,6 +139,10 @@ FeatureResult FeatureExtractor::extract(const RawCloud& cloud,
   out.ms.voxel = stage.lap();
   if (grid.in_range == 0) return finish("no finite point within the depth range");
   const Kept kept = compact(grid, optional_filters(config_, grid, out, stage));
+  if (kept.voxel.empty()) {
+    return finish("the outlier and plane removal took every voxel (" +
+                  std::to_string(out.counts.planes_removed) + " planes)");
+  }
   const features::PointGrid search(kept.points, static_cast<float>(config_.fpfh_radius));
   const features::Neighbourhoods nb =
       search.radius_neighbours(static_cast<float>(config_.fpfh_radius), config_.threads);

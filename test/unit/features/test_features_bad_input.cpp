@@ -63,6 +63,18 @@ TEST(FeaturesBadInput, CloudSmallerThanANeighbourhood) {
   EXPECT_NE(r.empty_reason.find("neighbourhood"), std::string::npos);
 }
 
+// A flat wall 1.2 m square, 1 m ahead: one plane of 40 x 40 squares of 3 cm takes every voxel,
+// and the result says so.
+TEST(FeaturesBadInput, APlaneOnlyFrameSaysThePlanesTookIt) {
+  RawCloud cloud;
+  add_patch(cloud, {-0.6, -0.6, 1.0}, {1.2, 0.0, 0.0}, {0.0, 1.2, 0.0}, 0.005, {90, 90, 90});
+  const FeatureResult r = run(cloud, FeaturesConfig{});
+  EXPECT_EQ(r.obs.size(), 0u);
+  EXPECT_EQ(r.counts.planes_removed, 1u);
+  EXPECT_NE(r.empty_reason.find("plane removal took every voxel"), std::string::npos)
+      << r.empty_reason;
+}
+
 // A 4 cm square at 2 cm leaves gives 9 voxels at most: fewer than colour_neighbours = 10.
 TEST(FeaturesBadInput, ColourKLargerThanTheCloud) {
   RawCloud cloud;
