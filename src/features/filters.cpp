@@ -68,35 +68,63 @@ Eigen::Vector4f fit_plane(const PointsF& points, const std::vector<std::uint32_t
   return plane;
 }
 
-float distance_to(const Eigen::Vector4f& plane, const PointsF& points, std::uint32_t p) {
-  return std::abs(points.row(p).dot(plane.head<3>()) + plane[3]);
+// Points as separate coordinate arrays with each point's inlier band, so that scoring a plane
+// over them is one pass the compiler vectorises.
+struct Columns {
+  std::vector<float> x, y, z, band;
+  Columns(const PointsF& points, const std::vector<std::uint32_t>& rows, const PlaneBand& band);
+  std::size_t size() const { return x.size(); }
+  Eigen::Vector3f at(std::size_t i) const { return {x[i], y[i], z[i]}; }
+};
+
+Columns::Columns(const PointsF& points, const std::vector<std::uint32_t>& rows,
+                 const PlaneBand& plane_band)
+    : x(rows.size()), y(rows.size()), z(rows.size()), band(rows.size()) {
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    x[i] = points(rows[i], 0);
+    y[i] = points(rows[i], 1);
+    z[i] = points(rows[i], 2);
+    band[i] = plane_band.at(z[i]);
+  }
 }
 
-bool within(const PlaneBand& band, const Eigen::Vector4f& plane, const PointsF& points,
-            std::uint32_t p) {
-  return distance_to(plane, points, p) < band.at(points(p, 2));
+// inside[i] = 1 when point i of `c` lies within its band of `plane`, else 0; returns how many do.
+// The sum is grouped as Eigen's dot product of a point with the normal, so that the decision is
+// the same as for the points' rows.
+std::uint32_t mark_within(const Columns& c, const Eigen::Vector4f& plane,
+                          std::vector<std::uint8_t>& inside) {
+  const float a = plane[0], b = plane[1], n_z = plane[2], d = plane[3];
+  const std::size_t n = c.size();
+  inside.resize(n);
+  const float *x = c.x.data(), *y = c.y.data(), *z = c.z.data(), *band = c.band.data();
+  std::uint8_t* mark = inside.data();
+  std::uint32_t count = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool in = std::abs(x[i] * a + (y[i] * b + z[i] * n_z) + d) < band[i];
+    mark[i] = in ? 1 : 0;
+    count += in ? 1u : 0u;
+  }
+  return count;
 }
 
-// RANSAC over `sample`: the three-point plane with the most sample points within the band
+// RANSAC over `sample`: the three-point plane with the most sample points within their band
 // (false if no three points make a plane). Adaptive stop as pcl::RandomSampleConsensus, at most
 // `iterations` draws.
-bool ransac(const PointsF& points, const std::vector<std::uint32_t>& sample, const PlaneBand& band,
-            int iterations, std::mt19937& rng, Eigen::Vector4f& best) {
-  std::size_t best_count = 0;
+bool ransac(const Columns& sample, int iterations, std::mt19937& rng, Eigen::Vector4f& best) {
+  std::uint32_t best_count = 0;
+  std::vector<std::uint8_t> inside;
   const double log_miss = std::log(1.0 - kPlaneConfidence);
   double needed = static_cast<double>(iterations);
   for (int it = 0; it < iterations && it < needed; ++it) {
-    const std::uint32_t a = sample[below(rng, sample.size())];
-    const std::uint32_t b = sample[below(rng, sample.size())];
-    const std::uint32_t c = sample[below(rng, sample.size())];
+    const std::uint32_t a = below(rng, sample.size());
+    const std::uint32_t b = below(rng, sample.size());
+    const std::uint32_t c = below(rng, sample.size());
     Eigen::Vector4f plane;
     if (a == b || b == c || a == c ||
-        !plane_through(points.row(a).transpose(), points.row(b).transpose(),
-                       points.row(c).transpose(), plane)) {
+        !plane_through(sample.at(a), sample.at(b), sample.at(c), plane)) {
       continue;
     }
-    std::size_t count = 0;
-    for (const std::uint32_t p : sample) count += within(band, plane, points, p) ? 1 : 0;
+    const std::uint32_t count = mark_within(sample, plane, inside);
     if (count <= best_count) continue;
     best_count = count;
     best = plane;
@@ -107,13 +135,14 @@ bool ransac(const PointsF& points, const std::vector<std::uint32_t>& sample, con
   return best_count > 0;
 }
 
-// The kept points within the band of `plane`.
-std::vector<std::uint32_t> inliers_of(const Eigen::Vector4f& plane, const PointsF& points,
-                                      const std::vector<std::uint8_t>& keep,
-                                      const PlaneBand& band) {
+// The rows (of `kept`, in `rows`) within their band of `plane`.
+std::vector<std::uint32_t> inliers_of(const Eigen::Vector4f& plane, const Columns& kept,
+                                      const std::vector<std::uint32_t>& rows) {
+  std::vector<std::uint8_t> inside;
   std::vector<std::uint32_t> out;
-  for (std::uint32_t p = 0; p < keep.size(); ++p) {
-    if (keep[p] != 0 && within(band, plane, points, p)) out.push_back(p);
+  out.reserve(mark_within(kept, plane, inside));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (inside[i] != 0) out.push_back(rows[i]);
   }
   return out;
 }
@@ -197,25 +226,27 @@ std::vector<Eigen::Vector4f> remove_planes(const PointsF& points, std::vector<st
   std::vector<Eigen::Vector4f> planes;
   std::mt19937 rng(kPlaneSeed);
   for (int plane = 0; plane < count; ++plane) {
-    std::vector<std::uint32_t> rows = kept_rows(keep);
+    const std::vector<std::uint32_t> rows = kept_rows(keep);
     if (rows.size() < static_cast<std::size_t>(min_points)) break;
     // A uniform sample without replacement (the first kPlaneSample of a partial shuffle).
+    std::vector<std::uint32_t> sample = rows;
     const std::size_t size = std::min(rows.size(), kPlaneSample);
     for (std::size_t i = 0; i < size; ++i)
-      std::swap(rows[i], rows[i + below(rng, rows.size() - i)]);
-    rows.resize(size);
+      std::swap(sample[i], sample[i + below(rng, rows.size() - i)]);
+    sample.resize(size);
     // As pcl::SACSegmentation: the best hypothesis's inliers, their least-squares plane and its
     // inliers; then refitted to its own inliers while that gains points (the result depends
     // less on which hypothesis won).
     Eigen::Vector4f hypothesis;
-    if (!ransac(points, rows, band, iterations, rng, hypothesis)) break;
-    const std::vector<std::uint32_t> support = inliers_of(hypothesis, points, keep, band);
+    if (!ransac(Columns(points, sample, band), iterations, rng, hypothesis)) break;
+    const Columns kept(points, rows, band);
+    const std::vector<std::uint32_t> support = inliers_of(hypothesis, kept, rows);
     if (support.size() < 3) break;
     Eigen::Vector4f model = fit_plane(points, support);
-    std::vector<std::uint32_t> inliers = inliers_of(model, points, keep, band);
+    std::vector<std::uint32_t> inliers = inliers_of(model, kept, rows);
     for (int refit = 1; refit < kPlaneRefits; ++refit) {
       const Eigen::Vector4f again = fit_plane(points, inliers);
-      std::vector<std::uint32_t> more = inliers_of(again, points, keep, band);
+      std::vector<std::uint32_t> more = inliers_of(again, kept, rows);
       if (more.size() <= inliers.size()) break;
       model = again;
       inliers.swap(more);
@@ -253,15 +284,18 @@ std::size_t restore_plane_contacts(const PointsF& points,
       anchors.push_back(p);
     }
   }
-  PointsF subset(static_cast<Eigen::Index>(anchors.size()), 3);
-  for (std::size_t i = 0; i < anchors.size(); ++i) {
-    subset.row(static_cast<Eigen::Index>(i)) = points.row(anchors[i]);
+  // Few anchors, many candidates: each anchor gives back the candidates around it.
+  if (anchors.empty()) return 0;
+  PointsF subset(static_cast<Eigen::Index>(candidates.size()), 3);
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    subset.row(static_cast<Eigen::Index>(i)) = points.row(candidates[i]);
   }
   const PointGrid grid(subset, r);
   std::size_t restored = 0;
-  for (const std::uint32_t p : candidates) {
-    if (grid.any_within(points.row(p).transpose(), r)) {
-      keep[p] = 1;
+  for (const std::uint32_t a : anchors) {
+    for (const std::uint32_t i : grid.within(points.row(a).transpose(), r)) {
+      if (keep[candidates[i]] != 0) continue;
+      keep[candidates[i]] = 1;
       ++restored;
     }
   }

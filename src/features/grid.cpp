@@ -137,17 +137,18 @@ Neighbourhoods PointGrid::radius_neighbours(float radius, int threads) const {
   return nb;
 }
 
-bool PointGrid::any_within(const Eigen::Vector3f& q, float radius) const {
+std::vector<std::uint32_t> PointGrid::within(const Eigen::Vector3f& q, float radius) const {
   if (radius > cell_) throw std::invalid_argument("features: search radius exceeds grid cell");
-  if (order_.empty()) return false;
+  std::vector<std::uint32_t> found;
+  if (order_.empty()) return found;
   const float r2 = radius * radius;
   for (const Range& range : rows_around(cell_of(q.data()))) {
     for (std::size_t j = range.first; j < range.second; ++j) {
       const float dx = sorted_(j, 0) - q[0], dy = sorted_(j, 1) - q[1], dz = sorted_(j, 2) - q[2];
-      if (dx * dx + dy * dy + dz * dz <= r2) return true;
+      if (dx * dx + dy * dy + dz * dz <= r2) found.push_back(order_[j]);
     }
   }
-  return false;
+  return found;
 }
 
 std::vector<std::uint32_t> PointGrid::k_nearest(std::uint32_t p, int k,

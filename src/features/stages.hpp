@@ -88,9 +88,9 @@ class PointGrid {
   /// All points within `radius` <= cell of every point (distance <= radius), on `threads`.
   Neighbourhoods radius_neighbours(float radius, int threads) const;
 
-  /// Whether some point lies within `radius` <= cell of `q` (distance <= radius), which need not
-  /// be one of the points.
-  bool any_within(const Eigen::Vector3f& q, float radius) const;
+  /// The points within `radius` <= cell of `q` (distance <= radius), which need not be one of
+  /// the points; in no particular order.
+  std::vector<std::uint32_t> within(const Eigen::Vector3f& q, float radius) const;
 
   /// The k points nearest to point p among those with usable[q] != 0 (ties by index), nearest
   /// first. Exact; returns fewer only when fewer are usable.

@@ -105,7 +105,7 @@ features::PointsF random_points(int n, std::uint32_t seed) {
   return pts;
 }
 
-// Radius neighbourhoods and k nearest against brute force: exact sets.
+// Radius neighbourhoods, k nearest and the points around a query against brute force: exact sets.
 TEST(PointGrid, SearchesMatchBruteForce) {
   const features::PointsF pts = random_points(1500, 11);
   const float radius = 0.12f;
@@ -128,6 +128,17 @@ TEST(PointGrid, SearchesMatchBruteForce) {
     const auto knn = grid.k_nearest(p, 25, usable);  // 25 reaches beyond one cell sometimes
     ASSERT_EQ(knn.size(), 25u);
     for (std::size_t i = 0; i < knn.size(); ++i) ASSERT_EQ(knn[i], by_distance[i].second);
+  }
+  // Queries that are not points of the grid, some outside its box.
+  const features::PointsF queries = random_points(300, 12) * 1.2f;
+  for (Eigen::Index i = 0; i < queries.rows(); ++i) {
+    std::vector<std::uint32_t> found = grid.within(queries.row(i).transpose(), radius);
+    std::sort(found.begin(), found.end());
+    std::vector<std::uint32_t> expected;
+    for (std::uint32_t q = 0; q < 1500; ++q) {
+      if ((pts.row(q) - queries.row(i)).squaredNorm() <= radius * radius) expected.push_back(q);
+    }
+    ASSERT_EQ(found, expected) << "query " << i;
   }
 }
 
