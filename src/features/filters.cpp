@@ -10,6 +10,7 @@
 #include <limits>
 #include <random>
 
+#include "features/sort.hpp"
 #include "features/stages.hpp"
 
 namespace signature_slam::features {
@@ -159,16 +160,27 @@ std::size_t plane_cells(const PointsF& points, const std::vector<std::uint32_t>&
   const Eigen::Vector3f u = n.cross(Eigen::Vector3f::Unit(least)).normalized();
   const Eigen::Vector3f v = n.cross(u);
   const float inv = 1.0f / cell;
-  std::vector<std::uint64_t> keys;
-  keys.reserve(rows.size());
-  for (const std::uint32_t p : rows) {
-    const Eigen::Vector3f q = points.row(p).transpose();
-    const auto i = static_cast<std::int32_t>(std::floor(q.dot(u) * inv));
-    const auto j = static_cast<std::int32_t>(std::floor(q.dot(v) * inv));
-    keys.push_back(static_cast<std::uint64_t>(static_cast<std::uint32_t>(i)) << 32 |
-                   static_cast<std::uint32_t>(j));
+  std::vector<std::int64_t> iu(rows.size()), iv(rows.size());
+  std::int64_t lo_u = 0, lo_v = 0, hi_u = 0;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const Eigen::Vector3f q = points.row(rows[r]).transpose();
+    iu[r] = static_cast<std::int32_t>(std::floor(q.dot(u) * inv));
+    iv[r] = static_cast<std::int32_t>(std::floor(q.dot(v) * inv));
+    lo_u = r == 0 ? iu[r] : std::min(lo_u, iu[r]);
+    hi_u = r == 0 ? iu[r] : std::max(hi_u, iu[r]);
+    lo_v = r == 0 ? iv[r] : std::min(lo_v, iv[r]);
   }
-  std::sort(keys.begin(), keys.end());
+  // The squares numbered row by row from the corner of the points' box, so that a radix sort
+  // of few digits finds the distinct ones.
+  const auto span_u = static_cast<std::uint64_t>(hi_u - lo_u + 1);
+  std::vector<std::uint64_t> keys(rows.size());
+  std::uint64_t max_key = 0;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    keys[r] = static_cast<std::uint64_t>(iu[r] - lo_u) +
+              span_u * static_cast<std::uint64_t>(iv[r] - lo_v);
+    max_key = std::max(max_key, keys[r]);
+  }
+  detail::radix_sort(keys, detail::bits_of(max_key));
   return static_cast<std::size_t>(std::unique(keys.begin(), keys.end()) - keys.begin());
 }
 
