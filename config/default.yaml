@@ -38,7 +38,7 @@ decision:
   weight_categorical_kl: 1.0   # dimensionless >= 0, score weight of KL(Cat) / max_categorical_kl
   use_continuation: true       # switch, a cluster continuing a mixture component is a part of that component's landmark (docs/model.md section 6, step 3)
   part_angle_gates: false      # switch, parts (a second piece of a landmark another cluster took, a continued component) must pass the angle gates too; false judges them on place and colour
-  piece_bounds: true           # switch, a second piece (another cluster took its landmark) passes on place by the Gaussian KL or W2 gate, and on colour up to -ln of its share of the object in view (docs/model.md section 6, step 3); false: the gates of a part alone
+  piece_bounds: true           # switch, a second piece (another cluster took its landmark) and a continued component pass on place by the Gaussian KL or W2 gate, and a second piece on colour up to -ln of its share of the object in view (docs/model.md section 6, step 3); false: the gates of a part alone
   new_landmark_pieces: true    # switch, a cluster left new that touches a larger one of the frame (no empty voxel between them) and passes against it as a second piece is absorbed by the landmark that one becomes (an object the sampler cut at first sight; docs/model.md section 6, step 3)
   merge_decay: 0.9             # dimensionless in (0, 1], factor on a landmark's weight at each merge
   covariance_floor: 1.0e-8     # m^2, floor on covariance eigenvalues in the Gaussian divergences

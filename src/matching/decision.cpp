@@ -170,8 +170,8 @@ struct FrameParts {
 
 // Cluster i, without a passing pair to a landmark left free, as a part (step 3): its best pair
 // with a landmark another cluster of the frame took, judged as a second piece, or else its best
-// pair, under the gates of a part, with the landmark of the component it continues (`continued`,
-// 0: none).
+// pair with the landmark of the component it continues (`continued`, 0: none), judged as a piece
+// whose share of the object is unknown (w = 1: the colour gate unwidened).
 Part part_of(const FrameParts& f, std::size_t i, std::uint64_t continued) {
   const std::vector<Landmark>& near = f.candidates[i];
   const auto as_piece = [&](const Pair& p) {
@@ -183,7 +183,7 @@ Part part_of(const FrameParts& f, std::size_t i, std::uint64_t continued) {
   if (const Pair* p = part_pair(i, f.pairs, as_piece)) return {p, false};
   if (continued == 0) return {nullptr, false};
   const auto as_continued = [&](const Pair& p) {
-    return near[p.candidate].id == continued && decision_passes(f.gates, p.divergences);
+    return near[p.candidate].id == continued && piece_passes(f.config, f.gates, p.divergences, 1.0);
   };
   return {part_pair(i, f.pairs, as_continued), true};
 }

@@ -28,8 +28,10 @@
 //     piece (`piece_bounds`): its place passes when the Gaussian KL gate or the W2 gate does (a
 //     far face of a large object lies off the landmark's centre in metres as a half-seen object
 //     does), and its colour when KL(Cat_o || Cat_l) <= max(max_categorical_kl, -ln w) (colours
-//     among the object's: Cat_l >= w Cat_o bin by bin bounds the KL by -ln w). A part is
-//     absorbed by its best such landmark (taken ones first). Any other cluster without a passing
+//     among the object's: Cat_l >= w Cat_o bin by bin bounds the KL by -ln w). A continued
+//     component is judged as a piece of unknown share (w = 1: the place by either gate, the
+//     colour by max_categorical_kl). A part is absorbed by its best such landmark (taken ones
+//     first). Any other cluster without a passing
 //     pair becomes a new landmark (ids in cluster order), unless (`new_landmark_pieces`, process
 //     with the caller's contact test only) it touches a larger such cluster of the frame and
 //     passes against it as a second piece does (no offset covariance: both lie in the one frame):
@@ -93,8 +95,9 @@ struct DecisionConfig {
   bool use_continuation = true;
   // switch; parts must pass the angle gates too (true: a continuation adds nothing to step 3).
   bool part_angle_gates = false;
-  // switch; a second piece passes on place by the Gaussian KL or W2 gate, and on colour up to
-  // -ln of its share of the object in view (step 3); false: the gates of a part alone.
+  // switch; a second piece and a continued component pass on place by the Gaussian KL or W2
+  // gate, a second piece on colour up to -ln of its share of the object in view (step 3);
+  // false: the gates of a part alone.
   bool piece_bounds = true;
   // switch; a cluster may be a piece of a landmark made in the same frame from a larger cluster
   // it touches (step 3).

@@ -3,9 +3,9 @@
 // another cluster took, is absorbed by it when only the angle gates reject the pair, and only
 // then: not for another colour, another place, a landmark out of reach, or with the switches set
 // otherwise. A second piece is judged as a piece: its place in metres (W2) and its colour up to
-// its share of the object in view; a piece of an object seen for the first time that touches its
-// larger piece is absorbed by the landmark that piece becomes. The landmark is left unchanged and
-// match() decides as process() does.
+// its share of the object in view; so is a continued component's place; a piece of an object seen
+// for the first time that touches its larger piece is absorbed by the landmark that piece becomes.
+// The landmark is left unchanged and match() decides as process() does.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -189,6 +189,29 @@ TEST(DecisionContinuation, ASecondPieceOffTheCentreIsJudgedInMetres) {
   // 0.6 m off, beyond W2's bound as well: a new landmark.
   face.mu = kPlace + Eigen::Vector3d(0.6, 0, 0);
   EXPECT_TRUE(beside_the_whole({}, face)[0].is_new);
+}
+
+TEST(DecisionContinuation, AContinuedPieceAloneIsStillJudgedInMetres) {
+  // The same face 0.4 m off (KL 32 nats > 25, W2 0.4 m <= 0.5 m), now without the whole in the
+  // frame, its component continuing the landmark: still a piece of it.
+  ClusterSummary face = flat_face();
+  face.mu = kPlace + Eigen::Vector3d(0.4, 0, 0);
+  Layer l;
+  const ClusterDecision d = l.layer.process({face}, 2, {}, {}, l.continues(l.id))[0];
+  EXPECT_NEAR(d.divergences.gaussian_kl, 32.0, 1e-3);
+  EXPECT_TRUE(d.absorbed);
+  EXPECT_TRUE(d.continued);
+  EXPECT_EQ(d.landmark_id, l.id);
+  DecisionConfig off;
+  off.piece_bounds = false;
+  Layer without(off);
+  EXPECT_TRUE(without.layer.process({face}, 2, {}, {}, without.continues(without.id))[0].is_new);
+  // Its share of the object is unknown, so the colour bound stays max_categorical_kl: the
+  // colours a piece of share 0.2 may carry (0.716 nats, next test) make it a new landmark here.
+  face.colour_probs = Eigen::VectorXd::Constant(kBins, 0.02);
+  face.colour_probs[kYellow] = 0.5;
+  face.colour_probs[kBlue] = 0.34;
+  EXPECT_TRUE(l.layer.process({face}, 3, {}, {}, l.continues(l.id))[0].is_new);
 }
 
 TEST(DecisionContinuation, ASmallPieceMayCarryAFewOfTheObjectsColours) {
