@@ -47,6 +47,7 @@ set(SIGNATURE_SLAM_CORE_SOURCES
   src/matching/relocalization.cpp
   src/matching/relocalization_fit.cpp
   src/pipeline/contact.cpp
+  src/pipeline/loss_watch.cpp
   src/pipeline/outline.cpp
   src/pipeline/pipeline.cpp
   src/pipeline/pipeline_relocalize.cpp

@@ -78,7 +78,7 @@ relocalization:
   max_position_std: 0.05     # m: a pose found must be this precise at the robot (position std) to be taken
   max_heading_std: 0.025     # rad: ... and this precise in heading (about 1.4 degrees)
   window_s: 10.0             # s: landmarks seen this recently (placed by odometry) are searched for in the map
-  lost_after_frames: 5       # frames (>= 1): tracking is lost after this many in a row whose associations all failed (gated, or landmarks near and none matched)
+  lost_after_frames: 5       # frames (>= 1): tracking is lost after this many in a row whose associations all failed (gated, or landmarks near and none matched), two landmarks or more among the failures
 ros:
   input: cloud                                        # name: "cloud" (PointCloud2) or "images" (depth + colour + camera_info)
   cloud_topic: /camera/depth_registered/points        # topic: PointCloud2 of the Kinect (openni/freenect name)

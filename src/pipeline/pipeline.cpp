@@ -80,7 +80,8 @@ Pipeline::Pipeline(const Validated<PipelineConfig>& config, const Eigen::Isometr
       ekf_(motion_model(config), T_base_camera),
       relocalizer_(config.section(&PipelineConfig::relocalization),
                    config.section(&PipelineConfig::decision), config->ekf.model()),
-      local_decision_(query_decision(config), local_map_) {
+      local_decision_(query_decision(config), local_map_),
+      loss_watch_(config->relocalization.lost_after_frames) {
   if (config_.pipeline.start == "relocalize") start_search();
 }
 

@@ -21,7 +21,7 @@ bool finite_symmetric(const Eigen::Matrix<double, 6, 6>& C) {
 
 void Pipeline::start_search() {
   state_ = TrackingState::kRelocalizing;
-  failed_frames_ = 0;
+  loss_watch_.reset();
   local_map_ = MapStore();
   recent_odometry_.clear();
   map_landmarks_ = map_.all();
@@ -39,25 +39,14 @@ void Pipeline::set_pose(const Eigen::Isometry3d& T_map_base,
   ekf_.reset_pose(T_map_base,
                   pose_error_covariance(ekf_.pose_model(), T_map_base, covariance_map_axes));
   state_ = TrackingState::kTracking;
-  failed_frames_ = 0;
+  loss_watch_.reset();
   component_landmarks_.clear();  // the components were placed by the pose replaced
   T_map_odom_ = ekf_.T_map_base() * T_odom_base_.inverse();
 }
 
-// Tracking is lost after lost_after_frames frames in a row in which associations failed and none
-// succeeded: the filter gated a match, or a cluster had landmarks within the search radius and
-// matched none of them (the robot carried away, or the odometry failing).
+// Tracking lost (loss_watch.hpp): the search starts again.
 void Pipeline::watch_for_loss(FrameReport& report) {
-  std::size_t accepted = 0;
-  std::size_t failed = 0;
-  for (const MeasurementOutcome& o : report.outcomes) {
-    accepted +=
-        o.status == MeasurementStatus::kAccepted || o.status == MeasurementStatus::kReinserted;
-    failed += o.status == MeasurementStatus::kGated;
-  }
-  for (const ClusterDecision& d : report.decisions) failed += d.is_new && d.candidates > 0;
-  failed_frames_ = accepted == 0 && failed > 0 ? failed_frames_ + 1 : 0;
-  if (failed_frames_ < static_cast<std::size_t>(config_.relocalization.lost_after_frames)) return;
+  if (!loss_watch_.add(report.outcomes, report.decisions)) return;
   report.lost = true;
   start_search();
 }
@@ -78,7 +67,7 @@ void Pipeline::search(FrameReport& report, const std::vector<ClusterSummary>& ma
   ekf_.reset_pose(report.relocalization.T_map_query * T_odom_base_,
                   report.relocalization.covariance);
   state_ = TrackingState::kTracking;
-  failed_frames_ = 0;
+  loss_watch_.reset();
 }
 
 // This frame's odometry, with the noise of the increments summed since the search began.

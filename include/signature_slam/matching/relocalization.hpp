@@ -63,7 +63,8 @@ struct RelocalizationConfig {
   // query; older ones have drifted too far.
   double window_s = 10.0;
   // frames, >= 1: tracking is lost (and the search starts again) after this many frames in a row
-  // whose associations all failed: gated by the filter, or landmarks near and none matched.
+  // whose associations all failed (gated by the filter, or landmarks near and none matched), two
+  // landmarks or more among the failures (pipeline/loss_watch.hpp).
   int lost_after_frames = 5;
 
   template <class V>

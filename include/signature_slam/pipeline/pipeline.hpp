@@ -16,6 +16,7 @@
 #include "signature_slam/matching/decision.hpp"
 #include "signature_slam/matching/map_store.hpp"
 #include "signature_slam/matching/relocalization.hpp"
+#include "signature_slam/pipeline/loss_watch.hpp"
 #include "signature_slam/sampler/sampler.hpp"
 #include "signature_slam/segmentation/segmentation.hpp"
 
@@ -225,7 +226,7 @@ class Pipeline {
   std::vector<Drift> recent_odometry_;
   MapMode mode_ = MapMode::kMapping;
   TrackingState state_ = TrackingState::kTracking;
-  std::size_t failed_frames_ = 0;  // frames in a row whose associations all failed
+  LossWatch loss_watch_;
   // The landmark of each mixture component (ClusterSummary::id) while tracking (decision.hpp).
   std::unordered_map<std::uint64_t, std::uint64_t> component_landmarks_;
   Eigen::Isometry3d T_odom_base_ = Eigen::Isometry3d::Identity();
