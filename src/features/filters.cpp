@@ -89,22 +89,30 @@ Columns::Columns(const PointsF& points, const std::vector<std::uint32_t>& rows,
   }
 }
 
-// inside[i] = 1 when point i of `c` lies within its band of `plane`, else 0; returns how many do.
-// The sum is grouped as Eigen's dot product of a point with the normal, so that the decision is
-// the same as for the points' rows.
-std::uint32_t mark_within(const Columns& c, const Eigen::Vector4f& plane,
-                          std::vector<std::uint8_t>& inside) {
-  const float a = plane[0], b = plane[1], n_z = plane[2], d = plane[3];
-  const std::size_t n = c.size();
-  inside.resize(n);
-  const float *x = c.x.data(), *y = c.y.data(), *z = c.z.data(), *band = c.band.data();
-  std::uint8_t* mark = inside.data();
-  std::uint32_t count = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool in = std::abs(x[i] * a + (y[i] * b + z[i] * n_z) + d) < band[i];
-    mark[i] = in ? 1 : 0;
-    count += in ? 1u : 0u;
+// Whether point i of the columns lies within its band of `plane`: |n . p + d| < band, the sum
+// grouped as Eigen's dot product of a row with the normal, so that the decision is the same as for
+// the points' rows. Plain pointers, so that loops over it vectorise.
+struct Within {
+  const float *x, *y, *z, *band;
+  float a, b, c, d;
+  Within(const Columns& cols, const Eigen::Vector4f& plane)
+      : x(cols.x.data()),
+        y(cols.y.data()),
+        z(cols.z.data()),
+        band(cols.band.data()),
+        a(plane[0]),
+        b(plane[1]),
+        c(plane[2]),
+        d(plane[3]) {}
+  bool operator()(std::size_t i) const {
+    return std::abs(x[i] * a + (y[i] * b + z[i] * c) + d) < band[i];
   }
+};
+
+std::uint32_t count_within(const Columns& cols, const Eigen::Vector4f& plane) {
+  const Within in(cols, plane);
+  std::uint32_t count = 0;
+  for (std::size_t i = 0, n = cols.size(); i < n; ++i) count += in(i) ? 1u : 0u;
   return count;
 }
 
@@ -113,7 +121,6 @@ std::uint32_t mark_within(const Columns& c, const Eigen::Vector4f& plane,
 // `iterations` draws.
 bool ransac(const Columns& sample, int iterations, std::mt19937& rng, Eigen::Vector4f& best) {
   std::uint32_t best_count = 0;
-  std::vector<std::uint8_t> inside;
   const double log_miss = std::log(1.0 - kPlaneConfidence);
   double needed = static_cast<double>(iterations);
   for (int it = 0; it < iterations && it < needed; ++it) {
@@ -125,7 +132,7 @@ bool ransac(const Columns& sample, int iterations, std::mt19937& rng, Eigen::Vec
         !plane_through(sample.at(a), sample.at(b), sample.at(c), plane)) {
       continue;
     }
-    const std::uint32_t count = mark_within(sample, plane, inside);
+    const std::uint32_t count = count_within(sample, plane);
     if (count <= best_count) continue;
     best_count = count;
     best = plane;
@@ -136,12 +143,15 @@ bool ransac(const Columns& sample, int iterations, std::mt19937& rng, Eigen::Vec
   return best_count > 0;
 }
 
-// The rows (of `kept`, in `rows`) within their band of `plane`.
+// The rows (of `kept`, in `rows`) within their band of `plane`: marked in one vectorised pass,
+// then collected.
 std::vector<std::uint32_t> inliers_of(const Eigen::Vector4f& plane, const Columns& kept,
                                       const std::vector<std::uint32_t>& rows) {
-  std::vector<std::uint8_t> inside;
+  const Within in(kept, plane);
+  std::vector<std::uint8_t> inside(rows.size());
+  std::uint8_t* mark = inside.data();
+  for (std::size_t i = 0, n = rows.size(); i < n; ++i) mark[i] = in(i) ? 1 : 0;
   std::vector<std::uint32_t> out;
-  out.reserve(mark_within(kept, plane, inside));
   for (std::size_t i = 0; i < rows.size(); ++i) {
     if (inside[i] != 0) out.push_back(rows[i]);
   }

@@ -31,12 +31,11 @@
 //     among the object's: Cat_l >= w Cat_o bin by bin bounds the KL by -ln w). A continued
 //     component is judged as a piece of unknown share (w = 1: the place by either gate, the
 //     colour by max_categorical_kl). A part is absorbed by its best such landmark (taken ones
-//     first). Any other cluster without a passing
-//     pair becomes a new landmark (ids in cluster order), unless (`new_landmark_pieces`, process
-//     with the caller's contact test only) it touches a larger such cluster of the frame and
-//     passes against it as a second piece does (no offset covariance: both lie in the one frame):
-//     the sampler cut an object seen for the first time, and the piece is absorbed by the larger
-//     one's new landmark.
+//     first). Any other cluster without a passing pair becomes a new landmark (ids in cluster
+//     order), unless (`new_landmark_pieces`, process with the caller's contact test only) it
+//     touches a larger such cluster of the frame and passes against it as a second piece does (no
+//     offset covariance: both lie in the one frame): the sampler cut an object seen for the first
+//     time, and the piece is absorbed by the larger one's new landmark.
 //  4. Update of a matched landmark (a decayed merge of sufficient statistics): the landmark counts
 //     as w_l = merge_decay * weight points with its moments, the cluster as n_points points with
 //     its own; with a = w_l / W, b = n_points / W, W = w_l + n_points:
